@@ -173,10 +173,15 @@ class _Switches:
         self.symbolic = symbolic
         start = {"V": speed, "friction": 1.0, "creep": 1.0}
         for i in range(n_inputs):
-            start[f"u{i}"] = start[f"ud{i}"] = 0.0
+            start[f"u{i}"] = 0.0
+        for i in range(n_inputs):
+            start[f"ud{i}"] = 0.0
         self.values: dict[str, Any] = (
             {k: esym.Real(k, v) for k, v in start.items()} if symbolic else start)
         self.n_inputs = n_inputs
+        # the inputs in the order of set_inputs' row: u0 … u(n-1), ud0 … ud(n-1)
+        self._input_names = list(start)[3:]
+        self._input_variables = [self.values[k] for k in self._input_names]
 
     def get(self, name: str) -> Any:
         """The variable (symbolic) or its current value (Python)."""
@@ -189,9 +194,64 @@ class _Switches:
             self.values[name] = float(value)
 
     def set_inputs(self, u: np.ndarray, ud: np.ndarray) -> None:
-        for i in range(self.n_inputs):
-            self.set(f"u{i}", u[i])
-            self.set(f"ud{i}", ud[i])
+        """Set the track inputs: displacements u (m) and rates ud (m/s), one per input."""
+        self.set_input_row(np.concatenate([u, ud]).tolist())
+
+    def set_input_row(self, row: list[float]) -> None:
+        """Set the track inputs from one row [u0 … u(n-1), ud0 … ud(n-1)] (m, m/s) of
+        Python floats: the per-step path, one C++ call per variable and nothing else."""
+        if self.symbolic:
+            # map over the unbound method: ~0.5 µs a variable, a third less than a loop
+            list(map(esym.Real.SetValue, self._input_variables, row))
+        else:
+            self.values.update(zip(self._input_names, row))
+
+
+class _InputTable:
+    """The track inputs of every time step of a run, sampled in vectorised blocks.
+
+    Row k holds [u, ud] at ``k·dt + shift``. A pre-step function is called once
+    a step; evaluating the excitation there costs ~0.1 ms a step, a block of
+    ``block`` steps costs as much as a few single steps. Times off the grid
+    (a step Exudyn's adaptive step control has cut) are sampled directly.
+
+    Parameters
+    ----------
+    excitation : callable
+        t (s, scalar or array) → (u (m), ud (m/s)), as
+        :class:`railmbs.track.TrackExcitation`.
+    dt : float, s
+        Time step.
+    shift : float, s
+        Added to the step time before sampling.
+    block : int
+        Steps sampled at once (bounds the memory of a long run).
+    """
+
+    def __init__(self, excitation: Callable[[Any], tuple[np.ndarray, np.ndarray]],
+                 dt: float, shift: float = 0.0, block: int = 1000) -> None:
+        self.excitation = excitation
+        self.dt = float(dt)
+        self.shift = float(shift)
+        self.block = int(block)
+        self._first = -1                 # step index of the table's first row
+        self._rows: np.ndarray = np.zeros((0, 0))
+
+    def row(self, t: float) -> list[float]:
+        """[u, ud] (m, m/s) sampled at t + shift (t in s), as a list of floats."""
+        x = t / self.dt
+        k = round(x)
+        if abs(x - k) > 1e-6 or k < 0:
+            u, ud = self.excitation(t + self.shift)
+            return np.concatenate([u, ud]).tolist()
+        i = k - self._first
+        if self._first < 0 or not 0 <= i < self.block:
+            self._first = k
+            times = (k + np.arange(self.block)) * self.dt + self.shift
+            u, ud = self.excitation(times)
+            self._rows = np.concatenate([u, ud], axis=1)
+            i = 0
+        return self._rows[i].tolist()
 
 
 @dataclass(frozen=True)
@@ -684,11 +744,13 @@ def _set_inputs_per_step(xm: ExudynModel, dt: float, explicit: bool) -> None:
     # the amplitude study of validation/crossvalidate.py: sampling at t + dt left a
     # difference proportional to the amplitude; at t it shrinks quadratically).
     # RK44 takes the middle of the step.
-    shift = -0.5 * dt if explicit else 0.0
+    # Sampled in blocks of steps (_InputTable), at k·dt + shift; the step times
+    # Exudyn passes differ from k·dt by rounding only (~1e-16 s).
+    table = _InputTable(xm.excitation, dt, -0.5 * dt if explicit else 0.0)
+    row, set_row = table.row, xm.switches.set_input_row
 
     def pre_step(mbs, t):
-        u, ud = xm.excitation(t + shift)
-        xm.switches.set_inputs(u, ud)
+        set_row(row(t))
         return True
 
     if xm.excitation.size:

@@ -257,3 +257,41 @@ class TestCreepContactState:
         sx, sy = CREEP.force(ex, ey, max(contact, 0.0))
         # Exudyn's exact rotations differ from eq. 4 at order ψ = 1e-5 (relative)
         np.testing.assert_allclose(got, [sx, sy, contact], rtol=2e-5, atol=1e-6)
+
+
+class TestInputTable:
+    """The per-step track inputs, sampled in blocks, against direct sampling."""
+
+    @staticmethod
+    def excitation():
+        model = unit_model()
+        return rm.Equations(model, V, _KickTrack()).excitation
+
+    @pytest.mark.parametrize("shift", [0.0, -0.5e-3], ids=["implicit", "rk44 mid-step"])
+    def test_valid_rows_match_direct_sampling(self, shift):
+        exc = self.excitation()
+        table = xe._InputTable(exc, 1e-3, shift, block=7)
+        for k in [0, 1, 6, 7, 8, 250, 3, 251]:       # across blocks, forwards and back
+            t = k * 1e-3 * (1.0 + 1e-15)             # rounding of the step times
+            u, ud = exc(k * 1e-3 + shift)
+            np.testing.assert_allclose(table.row(t), np.concatenate([u, ud]), rtol=1e-12,
+                                       atol=1e-15)
+
+    def test_valid_off_grid_time_sampled_directly(self):
+        exc = self.excitation()
+        table = xe._InputTable(exc, 1e-3)
+        t = 0.2505                                   # a step cut by the adaptive control
+        u, ud = exc(t)
+        assert table.row(t) == np.concatenate([u, ud]).tolist()
+
+    def test_valid_row_sets_the_switches(self):
+        for symbolic in (True, False):
+            xm = xe.ExudynModel(unit_model(), V, _KickTrack(), symbolic=symbolic)
+            n = xm.switches.n_inputs
+            row = [float(i) for i in range(2 * n)]
+            xm.switches.set_input_row(row)
+            got = [xm.switches.get(f"u{i}") for i in range(n)] + [
+                xm.switches.get(f"ud{i}") for i in range(n)]
+            if symbolic:
+                got = [g.Evaluate() for g in got]
+            assert got == row
