@@ -115,17 +115,19 @@ class SymbolicOps:
     sqrt = staticmethod(esym.sqrt)
     tanh = staticmethod(esym.tanh)
 
+    # esym.min / esym.max hold each argument once; IfThenElse(a < b, a, b) held it
+    # twice, so every nested clip doubled the recorded tree (and its evaluation).
     @staticmethod
     def minimum(a: Any, b: Any) -> Any:
         if isinstance(b, float) and b == math.inf:
             return a
-        return esym.IfThenElse(_sym(a) < _sym(b), _sym(a), _sym(b))
+        return esym.min(_sym(a), _sym(b))
 
     @staticmethod
     def maximum(a: Any, b: Any) -> Any:
         if isinstance(b, float) and b == -math.inf:
             return a
-        return esym.IfThenElse(_sym(a) > _sym(b), _sym(a), _sym(b))
+        return esym.max(_sym(a), _sym(b))
 
     @staticmethod
     def step(x: Any) -> Any:
