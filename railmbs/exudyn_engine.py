@@ -59,14 +59,15 @@ import numpy as np
 os.environ.setdefault("EXUDYN_SUPPRESS_UI_WINDOW_OPEN", "1")
 
 import exudyn as exu  # noqa: E402
-from exudyn.itemInterface import (MarkerBodyRigid, MarkerNodeCoordinate,  # noqa: E402
-                                  MarkerNodeRigid, NodeGenericODE2, NodePointGround,
-                                  NodeRigidBodyRxyz, ObjectConnectorCartesianSpringDamper,
+from exudyn.itemInterface import (LoadCoordinate, LoadMassProportional,  # noqa: E402
+                                  MarkerBodyMass, MarkerBodyPosition, MarkerBodyRigid,
+                                  MarkerNodeCoordinate, MarkerNodePosition, MarkerNodeRigid,
+                                  NodeGenericODE2, NodePointGround, NodeRigidBodyRxyz,
+                                  ObjectConnectorCartesianSpringDamper,
                                   ObjectConnectorCoordinate,
                                   ObjectConnectorCoordinateSpringDamper,
                                   ObjectConnectorRigidBodySpringDamper, ObjectGenericODE2,
-                                  ObjectGround, ObjectRigidBody, LoadCoordinate,
-                                  LoadMassProportional, MarkerBodyMass, SensorNode)
+                                  ObjectGround, ObjectRigidBody, SensorNode)
 from exudyn.utilities import CreateSymbolicUserFunction  # noqa: E402
 
 from railmbs.bodies import COORDINATES, GROUND, Body, BodyKind  # noqa: E402
@@ -428,18 +429,26 @@ class ExudynModel:
         self.node_position[node] = position
 
     # -------------------------------------------------------------- links
-    def _marker(self, name: str, point: np.ndarray) -> tuple[int, np.ndarray]:
-        """A rigid marker at a point of a body (or of the ground); its nominal position."""
+    def _marker(self, name: str, point: np.ndarray,
+                position_only: bool = False) -> tuple[int, np.ndarray]:
+        """A marker at a point of a body (or of the ground); its nominal position.
+
+        Rigid (position and orientation), or, with ``position_only``, a position
+        marker: the same point, without the rotation Jacobian a connector that
+        uses only the point's motion does not need.
+        """
         mbs = self.mbs
         if name == GROUND:
-            return (mbs.AddMarker(MarkerBodyRigid(bodyNumber=self.ground,
-                                                  localPosition=list(point))), point)
+            kind = MarkerBodyPosition if position_only else MarkerBodyRigid
+            return mbs.AddMarker(kind(bodyNumber=self.ground, localPosition=list(point))), point
         node = self.node_of[name]
         obj = self.body_of[name]
         if obj is None:          # track node: its rotations are locked, a node marker will do
-            return mbs.AddMarker(MarkerNodeRigid(nodeNumber=node)), self.node_position[node]
+            kind = MarkerNodePosition if position_only else MarkerNodeRigid
+            return mbs.AddMarker(kind(nodeNumber=node)), self.node_position[node]
         local = point - self.node_position[node]
-        return mbs.AddMarker(MarkerBodyRigid(bodyNumber=obj, localPosition=list(local))), point
+        kind = MarkerBodyPosition if position_only else MarkerBodyRigid
+        return mbs.AddMarker(kind(bodyNumber=obj, localPosition=list(local))), point
 
     def _build_links(self) -> None:
         eq = self.eq
@@ -535,8 +544,8 @@ class ExudynModel:
 
     def _add_cartesian_group(self, group: _Group, links: list[Link]) -> None:
         first = links[0]
-        m0, p0 = self._marker(first.lower, np.asarray(first.point_on(1)))
-        m1, p1 = self._marker(first.upper, np.asarray(first.point_on(2)))
+        m0, p0 = self._marker(first.lower, np.asarray(first.point_on(1)), position_only=True)
+        m1, p1 = self._marker(first.upper, np.asarray(first.point_on(2)), position_only=True)
         offset = list(np.asarray(p1, dtype=float) - np.asarray(p0, dtype=float))
         item = self.mbs.AddObject(ObjectConnectorCartesianSpringDamper(
             markerNumbers=[m0, m1], stiffness=[0.0] * 3, damping=[0.0] * 3, offset=offset))
