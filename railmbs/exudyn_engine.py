@@ -109,12 +109,85 @@ def _sym(x: Any) -> Any:
     return x if isinstance(x, esym.Real) else esym.Real(float(x))
 
 
-class SymbolicOps:
-    """The elementary functions of :mod:`railmbs.laws` over exudyn.symbolic."""
+def _plain(x: Any, value: float) -> bool:
+    """x is a plain number (not an expression) equal to value."""
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and x == value
 
-    abs = staticmethod(esym.abs)
-    sqrt = staticmethod(esym.sqrt)
-    tanh = staticmethod(esym.tanh)
+
+def _raw(x: Any) -> Any:
+    """The exudyn.symbolic expression (or plain number) behind x."""
+    return x.x if isinstance(x, _Expr) else x
+
+
+class _Expr:
+    """An exudyn.symbolic expression being recorded, which leaves out the
+    operations with a plain 0 or 1 that the formulas write for generality:
+    x + 0, x - 0, x·1, x/1 are x and x·0, 0/x are 0.
+
+    The laws add terms that vanish for a given link (a zero offset, a link with
+    no excitation, a force component no link gives); recorded as they are, these
+    are nodes the C++ user function walks at every call. The values are the
+    same for finite x (up to the sign of a zero).
+    """
+
+    __slots__ = ("x",)
+
+    def __init__(self, x: Any) -> None:
+        self.x = x
+
+    def __add__(self, other: Any) -> Any:
+        return self if _plain(other, 0.0) else _Expr(self.x + _raw(other))
+
+    def __radd__(self, other: Any) -> Any:
+        return self if _plain(other, 0.0) else _Expr(_raw(other) + self.x)
+
+    def __sub__(self, other: Any) -> Any:
+        return self if _plain(other, 0.0) else _Expr(self.x - _raw(other))
+
+    def __rsub__(self, other: Any) -> Any:
+        return -self if _plain(other, 0.0) else _Expr(_raw(other) - self.x)
+
+    def __mul__(self, other: Any) -> Any:
+        if _plain(other, 0.0):
+            return 0.0
+        return self if _plain(other, 1.0) else _Expr(self.x * _raw(other))
+
+    def __rmul__(self, other: Any) -> Any:
+        if _plain(other, 0.0):
+            return 0.0
+        return self if _plain(other, 1.0) else _Expr(_raw(other) * self.x)
+
+    def __truediv__(self, other: Any) -> Any:
+        return self if _plain(other, 1.0) else _Expr(self.x / _raw(other))
+
+    def __rtruediv__(self, other: Any) -> Any:
+        return 0.0 if _plain(other, 0.0) else _Expr(_raw(other) / self.x)
+
+    def __pow__(self, other: Any) -> Any:
+        return _Expr(self.x ** _raw(other))
+
+    def __neg__(self) -> Any:
+        return _Expr(-self.x)
+
+
+class SymbolicOps:
+    """The elementary functions of :mod:`railmbs.laws` over exudyn.symbolic
+    (on :class:`_Expr`; plain numbers are worked out in Python)."""
+
+    wrap = _Expr
+    raw = staticmethod(_raw)
+
+    @staticmethod
+    def abs(x: Any) -> Any:
+        return _Expr(esym.abs(x.x)) if isinstance(x, _Expr) else abs(x)
+
+    @staticmethod
+    def sqrt(x: Any) -> Any:
+        return _Expr(esym.sqrt(x.x)) if isinstance(x, _Expr) else math.sqrt(x)
+
+    @staticmethod
+    def tanh(x: Any) -> Any:
+        return _Expr(esym.tanh(x.x)) if isinstance(x, _Expr) else math.tanh(x)
 
     # esym.min / esym.max hold each argument once; IfThenElse(a < b, a, b) held it
     # twice, so every nested clip doubled the recorded tree (and its evaluation).
@@ -122,25 +195,39 @@ class SymbolicOps:
     def minimum(a: Any, b: Any) -> Any:
         if isinstance(b, float) and b == math.inf:
             return a
-        return esym.min(_sym(a), _sym(b))
+        if not isinstance(a, _Expr) and not isinstance(b, _Expr):
+            return MathOps.minimum(a, b)
+        return _Expr(esym.min(_sym(_raw(a)), _sym(_raw(b))))
 
     @staticmethod
     def maximum(a: Any, b: Any) -> Any:
         if isinstance(b, float) and b == -math.inf:
             return a
-        return esym.max(_sym(a), _sym(b))
+        if not isinstance(a, _Expr) and not isinstance(b, _Expr):
+            return MathOps.maximum(a, b)
+        return _Expr(esym.max(_sym(_raw(a)), _sym(_raw(b))))
 
     @staticmethod
     def step(x: Any) -> Any:
-        return esym.IfThenElse(_sym(x) > _sym(0.0), _sym(1.0), _sym(0.0))
+        if not isinstance(x, _Expr):
+            return MathOps.step(x)
+        return _Expr(esym.IfThenElse(x.x > _sym(0.0), _sym(1.0), _sym(0.0)))
 
     @staticmethod
     def square(x: Any) -> Any:
-        return _sym(x) ** 2
+        return _Expr(x.x ** 2) if isinstance(x, _Expr) else x * x
 
 
 class MathOps:
     """The same functions on Python floats (the plain-Python user functions)."""
+
+    @staticmethod
+    def wrap(x: Any) -> Any:
+        return x
+
+    @staticmethod
+    def raw(x: Any) -> Any:
+        return x
 
     abs = staticmethod(abs)
     sqrt = staticmethod(math.sqrt)
@@ -496,22 +583,24 @@ class ExudynModel:
     def _group_forces(self, prepared: list[_Prepared], d: list, v: list, rot: list | None,
                       ops: Any) -> tuple[list, list]:
         """Forces and moments (global axes) of a group, from Δ and Δ' along the axes."""
-        sw = self.switches
-        force = [0.0, 0.0, 0.0]
-        moment = [0.0, 0.0, 0.0]
+        def var(name: str) -> Any:
+            return ops.wrap(self.switches.get(name))
+
+        force: list[Any] = [0.0, 0.0, 0.0]
+        moment: list[Any] = [0.0, 0.0, 0.0]
         done: dict[str, Any] = {}
         for pr in prepared:
             l, law, p, ax = pr.link, pr.link.law, pr.params, pr.axis
-            u, ud = ((sw.get(f"u{pr.input}"), sw.get(f"ud{pr.input}"))
+            u, ud = ((var(f"u{pr.input}"), var(f"ud{pr.input}"))
                      if pr.input is not None else (0.0, 0.0))
             if l.is_creep:
                 load = ops.maximum(done[law.load_link], 0.0)
                 dy = d[1] - u
-                eps_x = v[0] / sw.get("V") - p["conicity"] * pr.side * dy / p["wheel_radius"]
-                eps_y = (v[1] - ud) / sw.get("V") - rot[2]
+                eps_x = v[0] / var("V") - p["conicity"] * pr.side * dy / p["wheel_radius"]
+                eps_y = (v[1] - ud) / var("V") - rot[2]
                 sx, sy = CarterCreepLaw._evaluate(p, eps_x, eps_y, ops, load)
-                force[0] = force[0] + sx * sw.get("creep")
-                force[1] = force[1] + sy * sw.get("creep")
+                force[0] = force[0] + sx * var("creep")
+                force[1] = force[1] + sy * var("creep")
                 continue
             if l.is_angular:
                 delta, rate = rot[ax], v[3 + ax]
@@ -522,7 +611,7 @@ class ExudynModel:
                     normal = law.normal_share * ops.maximum(done[law.normal_link], 0.0)
                 else:
                     normal = law.normal_force
-                s = DryFrictionLaw._evaluate(p, delta, rate, ops, normal * sw.get("friction"))
+                s = DryFrictionLaw._evaluate(p, delta, rate, ops, normal * var("friction"))
             else:
                 s = type(law)._evaluate(p, delta, rate, ops)
             done[l.name] = s
@@ -553,10 +642,10 @@ class ExudynModel:
         prepared = self._prepare(links)
 
         def uf(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
-            d = [displacement[0], displacement[1], displacement[2]]
-            v = [velocity[0], velocity[1], velocity[2]]
+            d = [ops.wrap(displacement[i]) for i in range(3)]
+            v = [ops.wrap(velocity[i]) for i in range(3)]
             f, _ = self._group_forces(prepared, d, v, None, ops)
-            return f
+            return [ops.raw(c) for c in f]
 
         self._register(item, uf, "springForceUserFunction", links)
 
@@ -578,10 +667,11 @@ class ExudynModel:
         sw = self.switches
 
         def uf(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
+            delta, rate = ops.wrap(displacement), ops.wrap(velocity)
             if isinstance(law, DryFrictionLaw):
-                return DryFrictionLaw._evaluate(p, displacement, velocity, ops,
-                                                law.normal_force * sw.get("friction"))
-            return type(law)._evaluate(p, displacement, velocity, ops)
+                return ops.raw(DryFrictionLaw._evaluate(
+                    p, delta, rate, ops, law.normal_force * ops.wrap(sw.get("friction"))))
+            return ops.raw(type(law)._evaluate(p, delta, rate, ops))
 
         self._register(item, uf, "springForceUserFunction", [link])
 
@@ -603,25 +693,27 @@ class ExudynModel:
 
         def uf(mbs, t, itemNumber, displacement, rotation, velocity, angularVelocity,
                stiffness, damping, rotJ0, rotJ1, offset):
-            rot = [rotation[0], rotation[1], rotation[2]]
+            w = ops.wrap
+            rot = [w(rotation[i]) for i in range(3)]
             if fixed:
-                d = [displacement[i] - float(nominal[i]) for i in range(3)]
-                v = [velocity[i] for i in range(3)] + [angularVelocity[i] for i in range(3)]
+                d = [w(displacement[i]) - float(nominal[i]) for i in range(3)]
+                v = [w(velocity[i]) for i in range(3)] + [w(angularVelocity[i]) for i in range(3)]
                 f, m = self._group_forces(prepared, d, v, rot, ops)
-                return f + m
+                return [ops.raw(c) for c in f + m]
             # joint frame (marker 0) → fixed axes: a = R·a_local
-            R = rotJ0 if self.symbolic else np.asarray(rotJ0)
-            d = [R[i, 0] * displacement[0] + R[i, 1] * displacement[1]
-                 + R[i, 2] * displacement[2] - float(nominal[i]) for i in range(3)]
-            v = [R[i, 0] * velocity[0] + R[i, 1] * velocity[1] + R[i, 2] * velocity[2]
+            R = [[w(rotJ0[i, j]) for j in range(3)] for i in range(3)]
+            dl = [w(displacement[i]) for i in range(3)]
+            vl = [w(velocity[i]) for i in range(3)]
+            wl = [w(angularVelocity[i]) for i in range(3)]
+            d = [R[i][0] * dl[0] + R[i][1] * dl[1] + R[i][2] * dl[2] - float(nominal[i])
                  for i in range(3)]
-            w = [R[i, 0] * angularVelocity[0] + R[i, 1] * angularVelocity[1]
-                 + R[i, 2] * angularVelocity[2] for i in range(3)]
-            f, m = self._group_forces(prepared, d, v + w, rot, ops)
+            v = [R[i][0] * vl[0] + R[i][1] * vl[1] + R[i][2] * vl[2] for i in range(3)]
+            om = [R[i][0] * wl[0] + R[i][1] * wl[1] + R[i][2] * wl[2] for i in range(3)]
+            f, m = self._group_forces(prepared, d, v + om, rot, ops)
             # back to the joint frame: a_local = Rᵀ·a
-            fl = [R[0, i] * f[0] + R[1, i] * f[1] + R[2, i] * f[2] for i in range(3)]
-            ml = [R[0, i] * m[0] + R[1, i] * m[1] + R[2, i] * m[2] for i in range(3)]
-            return fl + ml
+            fl = [R[0][i] * f[0] + R[1][i] * f[1] + R[2][i] * f[2] for i in range(3)]
+            ml = [R[0][i] * m[0] + R[1][i] * m[1] + R[2][i] * m[2] for i in range(3)]
+            return [ops.raw(c) for c in fl + ml]
 
         self._register(item, uf, "springForceTorqueUserFunction", links)
 
