@@ -86,8 +86,20 @@ SOLVERS = {"generalized-alpha": exu.DynamicSolverType.GeneralizedAlpha,
            "rk44": exu.DynamicSolverType.RK44}
 """Exudyn solvers by railmbs name (``default`` is generalized-alpha)."""
 
-NEWTON_TOLERANCE = 1e-6
-"""Relative Newton tolerance of the dynamic solvers."""
+NEWTON_TOLERANCE = 1e-4
+"""Relative Newton tolerance of the dynamic solvers (residual over the step's initial
+residual).
+
+Measured against 1e-8 at the same step (railmbs.crosscheck.compare, relative RMS of
+each of the 72 coordinates, 1 s at 20 m/s): the loaded gondola on ORE B176 low track
+at dt 1e-3 max 3.1e-5, median 2.5e-6, and at dt 1e-4 max 3.6e-5, median 3.3e-6; the
+empty gondola on FRA class 4 max 4.3e-5, median 4.0e-6; the loaded one there max
+1.0e-4, median 5.1e-6. The error of the step dt 1e-3 itself (against dt 1e-4) is
+2e-3 to 1e-2 (max) in these runs and does not change in the second digit. Newton
+iterations a step: 5.75 -> 3.14 (loaded, ORE), 7.1 -> 5.0 (empty, FRA 4), against
+1e-6. (1e-3 would save another quarter of the iterations but moves the motion by
+3.9e-4 to 7.4e-4 against 1e-8, up to 8 % of the step error at dt 1e-3.)
+"""
 
 SPECTRAL_RADIUS = 0.9
 """Generalized-alpha spectral radius at infinite frequency (numerical damping of
@@ -766,8 +778,7 @@ def _settings(dt: float, duration: float, output_interval: float) -> exu.Simulat
         newton.absoluteTolerance = 1e-4       # N: the default 1e-10 can stall at vehicle stiffness
         newton.useModifiedNewton = True
         newton.maxIterations = 25
-    # Relative Newton tolerance of a time step: 1e-6 changes the loaded gondola's motion
-    # by 3.6e-7 of its RMS against 1e-8 and saves a fifth of the run; statics keep 1e-8.
+    # Relative Newton tolerance of a time step (see NEWTON_TOLERANCE); statics keep 1e-8.
     s.timeIntegration.newton.relativeTolerance = NEWTON_TOLERANCE
     s.staticSolver.newton.relativeTolerance = 1e-8
     s.timeIntegration.generalizedAlpha.spectralRadius = SPECTRAL_RADIUS
