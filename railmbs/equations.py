@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -41,6 +42,38 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
     out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
     return out
+
+
+def creepages(p: dict, side: Any, delta_y: Any, rate_x: Any, rate_y: Any, yaw: Any,
+              speed: float) -> tuple[Any, Any]:
+    """Longitudinal and lateral creepages of wheels (MODEL.md, section 4).
+
+    Plain arithmetic on its arguments, so that numpy arrays (one entry per
+    wheel) and the compiled equations' source expressions take the same formula.
+
+    Parameters
+    ----------
+    p : mapping
+        The creep law's ``conicity`` γ (-) and ``wheel_radius`` r0 (m).
+    side : float or array, -
+        Sign of the contact point's Y on the wheelset.
+    delta_y : float or array, m
+        Lateral displacement of the wheel's contact point relative to the rail
+        (the y channel's Δ, track input included).
+    rate_x, rate_y : float or array, m/s
+        Relative velocity of the contact point, along x and y.
+    yaw : float or array, rad
+        The wheelset's yaw ψ.
+    speed : float, m/s
+        Vehicle speed V.
+
+    Returns
+    -------
+    eps_x, eps_y : -
+        εx = Δ'x/V − γ·side·Δy/r0 (rolling radius deviation), εy = Δ'y/V − ψ.
+    """
+    d_r = p["conicity"] * side * delta_y
+    return rate_x / speed - d_r / p["wheel_radius"], rate_y / speed - yaw
 
 
 @dataclass
@@ -244,11 +277,8 @@ class Equations:
             cx, cy = g.channels[:, 0], g.channels[:, 1]
             p = g.params
             load = np.maximum(force[..., self.creep_load], 0.0)
-            # rolling radius deviation from the lateral displacement of the wheel's
-            # contact point relative to the rail (the y channel's Δ, track input included)
-            d_r = p["conicity"] * self.creep_side * delta[..., cy]
-            eps_x = rate[..., cx] / self.speed - d_r / p["wheel_radius"]
-            eps_y = rate[..., cy] / self.speed - Q[..., self.creep_wheel, 5]
+            eps_x, eps_y = creepages(p, self.creep_side, delta[..., cy], rate[..., cx],
+                                     rate[..., cy], Q[..., self.creep_wheel, 5], self.speed)
             sx, sy = CarterCreepLaw._evaluate(p, eps_x, eps_y, NUMPY_OPS, load)
             on = float(creep)
             force[..., cx], force[..., cy] = sx * on, sy * on

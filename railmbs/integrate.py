@@ -40,7 +40,7 @@ class StaticSolution:
 
 
 def static_equilibrium(eq: Equations, q0: np.ndarray | None = None, tol: float = 1e-8,
-                       max_iterations: int = 60) -> StaticSolution:
+                       max_iterations: int = 60, compiled: bool = True) -> StaticSolution:
     """Static equilibrium under gravity, at t = 0 on the track.
 
     Dry-friction terms (T = f·N) and creep forces are left out: friction holds
@@ -60,6 +60,9 @@ def static_equilibrium(eq: Equations, q0: np.ndarray | None = None, tol: float =
         weight (N).
     max_iterations : int
         Newton iterations at most.
+    compiled : bool
+        Evaluate the residual with the compiled equations (:mod:`railmbs.compiled`)
+        or with numpy (the same arithmetic).
 
     Raises
     ------
@@ -71,8 +74,13 @@ def static_equilibrium(eq: Equations, q0: np.ndarray | None = None, tol: float =
     z = np.zeros(n)
     scale = max(float(np.max(np.abs(eq.weight))), 1.0)
 
+    forces = eq.generalized_forces
+    if compiled:
+        from railmbs.compiled import compiled as compile_equations
+        forces = compile_equations(eq).generalized_forces
+
     def residual(x: np.ndarray) -> np.ndarray:
-        return eq.generalized_forces(0.0, x, z, friction=False, creep=False)
+        return forces(0.0, x, z, friction=False, creep=False)
 
     r = residual(q)
     jac = np.zeros((n, n))
@@ -110,6 +118,114 @@ def static_equilibrium(eq: Equations, q0: np.ndarray | None = None, tol: float =
     return StaticSolution(q, it, float(np.max(np.abs(r))), indeterminate)
 
 
+STEP_MARGIN = 0.75
+"""Fraction of the RK4 stability limit at the start that :func:`rk4_step_limit`
+recommends: the stiffest modes are dry friction in stick, whose stiffness μN/v_reg
+grows with the normal force, and the normal forces of a vehicle on irregular track
+swing by ±15 % (loaded gondola) to ±55 % (empty gondola) about their static values
+(validation/report/vehicle_runs_10s.txt, P/P0); 0.75 keeps a loaded car's wedges
+stable in stick at +33 %."""
+
+
+@dataclass
+class StepLimit:
+    """RK4 stability of the linearised equations (:func:`rk4_step_limit`).
+
+    Attributes
+    ----------
+    dt_max : float, s
+        Largest step for which RK4 amplifies no mode more than the exact solution does.
+    eigenvalue : complex, 1/s
+        The mode that sets it.
+    coordinate : str
+        The free coordinate with the largest share (m·|v|²) of that mode.
+    recommended : float, s
+        The largest divisor of the output interval at most
+        :data:`STEP_MARGIN` × dt_max.
+    """
+
+    dt_max: float
+    eigenvalue: complex
+    coordinate: str
+    recommended: float
+
+    def describe(self) -> dict:
+        """For the run's record."""
+        return {"dt_max_s": self.dt_max, "recommended_dt_s": self.recommended,
+                "stiffest_eigenvalue_1_per_s": [self.eigenvalue.real, self.eigenvalue.imag],
+                "coordinate": self.coordinate, "margin": STEP_MARGIN}
+
+
+def _rk4_amplification(z: np.ndarray) -> np.ndarray:
+    return np.abs(1.0 + z + z ** 2 / 2.0 + z ** 3 / 6.0 + z ** 4 / 24.0)
+
+
+def rk4_step_limit(eq: Equations, q0: np.ndarray, output_interval: float = 1e-3,
+                   compiled: bool = True) -> StepLimit:
+    """The largest stable RK4 step of the equations linearised about q0.
+
+    The linearisation keeps dry friction (its regularised slope at zero sliding
+    speed, the stick state) and creep (V > 0), which are what makes rail vehicle
+    equations stiff: a stuck friction wedge is a damper of μN/v_reg. A mode is
+    stable at dt when RK4 amplifies it by no more than the exact solution does,
+    |R(λ·dt)| <= max(1, |exp(λ·dt)|), R(z) = 1 + z + z²/2 + z³/6 + z⁴/24.
+
+    Parameters
+    ----------
+    eq : Equations
+        The equations.
+    q0 : ndarray (n_dof,), m and rad
+        The state to linearise about (the static equilibrium: friction in stick).
+    output_interval : float, s
+        The recommended step divides it.
+    compiled : bool
+        Finite differences with the compiled equations (else numpy).
+
+    Returns
+    -------
+    StepLimit
+    """
+    n = eq.n_dof
+    forces = eq.generalized_forces
+    if compiled:
+        from railmbs.compiled import compiled as compile_equations
+        forces = compile_equations(eq).generalized_forces
+    q0 = np.asarray(q0, dtype=float)
+    z = np.zeros(n)
+    f0 = forces(0.0, q0, z)
+    A = np.zeros((2 * n, 2 * n))
+    A[:n, n:] = np.eye(n)
+    h = 1e-7
+    for j in range(n):
+        dq = np.zeros(n)
+        dq[j] = h
+        A[n:, j] = (forces(0.0, q0 + dq, z) - f0) / h / eq.mass
+        A[n:, n + j] = (forces(0.0, q0, dq) - f0) / h / eq.mass
+    lam, vec = np.linalg.eig(A)
+
+    def worst(dt: float) -> float:
+        exact = np.maximum(1.0, np.exp(lam.real * dt))
+        return float(np.max(_rk4_amplification(lam * dt) - exact))
+
+    big = float(np.max(np.abs(lam)))
+    if big == 0.0:
+        dt_max = math.inf
+        k = 0
+    else:
+        lo, hi = 0.0, 4.0 / big           # RK4 is unstable beyond |z| ≈ 2.8 on every ray
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if worst(mid) <= 1e-12 else (lo, mid)
+        dt_max = lo
+        excess = _rk4_amplification(lam * hi) - np.maximum(1.0, np.exp(lam.real * hi))
+        k = int(np.argmax(excess))
+    share = eq.mass * np.abs(vec[:n, k]) ** 2
+    coordinate = eq.dof_names[int(np.argmax(share))] if n else ""
+    every = max(1, math.ceil(output_interval / (STEP_MARGIN * dt_max))) if dt_max < math.inf else 1
+    return StepLimit(dt_max, complex(lam[k]) if lam.size else 0j, coordinate,
+                     output_interval / every)
+
+
 def _check_times(duration: float, dt: float, output_interval: float | None) -> tuple[int, int]:
     for name, v in (("duration", duration), ("dt", dt)):
         if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
@@ -128,7 +244,8 @@ def _check_times(duration: float, dt: float, output_interval: float | None) -> t
 
 def rk4(eq: Equations, y0: np.ndarray, duration: float, dt: float,
         output_interval: float | None = None,
-        progress: Callable[[float], None] | None = None) -> tuple[np.ndarray, np.ndarray]:
+        progress: Callable[[float], None] | None = None,
+        compiled: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """Classical fixed-step Runge–Kutta (4th order) of y' = f(t, y).
 
     Parameters
@@ -144,7 +261,12 @@ def rk4(eq: Equations, y0: np.ndarray, duration: float, dt: float,
     output_interval : float, s, optional
         Output every this long (a whole multiple of dt); default every step.
     progress : callable, optional
-        Called with the fraction done (0..1) at every output.
+        Called with the fraction done (0..1) at every output (compiled: every
+        chunk of steps).
+    compiled : bool
+        True: the equations and the steps compiled by numba
+        (:mod:`railmbs.compiled`, the same arithmetic); False: numpy, one
+        Python call of :meth:`Equations.rhs` per stage (the reference).
 
     Returns
     -------
@@ -157,6 +279,9 @@ def rk4(eq: Equations, y0: np.ndarray, duration: float, dt: float,
         NaN or a coordinate beyond :data:`DIVERGENCE_LIMIT`.
     """
     steps, every = _check_times(duration, dt, output_interval)
+    if compiled:
+        from railmbs.compiled import compiled as compile_equations
+        return compile_equations(eq).rk4(y0, steps, every, dt, DIVERGENCE_LIMIT, progress)
     f = eq.rhs
     y = np.asarray(y0, dtype=float).copy()
     n_out = steps // every + 1
@@ -198,16 +323,21 @@ def check_state(eq: Equations, t: float, y: np.ndarray) -> None:
 
 
 def results_from_states(eq: Equations, times: np.ndarray, states: np.ndarray,
-                        metadata: dict) -> Results:
-    """Evaluate accelerations and link channels at the output states."""
+                        metadata: dict, compiled: bool = True) -> Results:
+    """Evaluate accelerations and link channels at the output states (compiled, or
+    numpy on the whole batch at once)."""
     n = eq.n_dof
     times = np.asarray(times, dtype=float)
     q, qd = states[:, :n], states[:, n:]
-    # all output states at once: the equations work on a leading batch axis
-    deform, _, force, _ = eq.link_state(times, q, qd)
+    if compiled:
+        from railmbs.compiled import compiled as compile_equations
+        acc, deform, _, force = compile_equations(eq).outputs(times, q, qd)
+    else:
+        deform, _, force, _ = eq.link_state(times, q, qd)
+        acc = eq.accelerations(times, q, qd)
     coords, vels, accs = (np.zeros((len(times), eq.n_bodies, 6)) for _ in range(3))
     coords[:, eq.free_mask] = q
     vels[:, eq.free_mask] = qd
-    accs[:, eq.free_mask] = eq.accelerations(times, q, qd)
+    accs[:, eq.free_mask] = acc
     return Results(np.asarray(times, dtype=float), list(eq.body_names), coords, vels, accs,
                    list(eq.channels), deform, force, metadata)

@@ -10,7 +10,7 @@ import numpy as np
 
 from railmbs.equations import Equations
 from railmbs.errors import ModelError
-from railmbs.integrate import results_from_states, rk4, static_equilibrium
+from railmbs.integrate import results_from_states, rk4, rk4_step_limit, static_equilibrium
 from railmbs.model import Model
 from railmbs.results import Results
 from railmbs.track import Track
@@ -56,11 +56,20 @@ class RunSettings:
     symbolic: bool = True
 
 
+INTEGRATOR = "rk4, compiled by numba (railmbs.compiled)"
+"""What integrates the ``equations`` engine (recorded in the results)."""
+
+
 def versions() -> dict[str, str]:
-    """Versions of railmbs, Python, numpy and (if installed) Exudyn."""
+    """Versions of railmbs, Python, numpy, numba and (if installed) Exudyn."""
     from railmbs import __version__
     out = {"railmbs": __version__, "python": platform.python_version(),
            "numpy": np.__version__}
+    try:
+        import numba
+        out["numba"] = numba.__version__
+    except ImportError:  # pragma: no cover - numba is a dependency
+        out["numba"] = "not installed"
     try:
         import exudyn
         out["exudyn"] = exudyn.__version__
@@ -119,7 +128,17 @@ def simulate(model: Model, settings: RunSettings, track: Track | None = None,
         y0[: eq.n_dof] = st.q
         extra["statics"] = {"iterations": st.iterations, "residual_N": st.residual,
                             "indeterminate": st.indeterminate}
+    limit = rk4_step_limit(eq, y0[: eq.n_dof], settings.output_interval)
+    if settings.dt > limit.dt_max:
+        raise ModelError(
+            f"dt = {settings.dt:g} s is beyond the RK4 stability limit of {model.name!r}, "
+            f"{limit.dt_max:.3g} s (the equations linearised at the start; stiffest mode "
+            f"λ = {limit.eigenvalue.real:.4g}{limit.eigenvalue.imag:+.4g}j 1/s, mostly "
+            f"{limit.coordinate}: dry friction in stick or a stiff contact); the run would "
+            f"chatter or diverge. Use dt <= {limit.recommended:g} s")
+    extra["rk4_stability"] = limit.describe()
     times, states = rk4(eq, y0, settings.duration, settings.dt, settings.output_interval,
                         progress)
     return results_from_states(eq, times, states,
-                               metadata(model, track, settings, integrator="rk4", **extra))
+                               metadata(model, track, settings, integrator=INTEGRATOR,
+                                        **extra))

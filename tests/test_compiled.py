@@ -1,0 +1,254 @@
+"""The compiled equations (railmbs.compiled) against the numpy equations, and the
+RK4 stability limit (railmbs.integrate.rk4_step_limit) against closed forms.
+
+The numpy equations are the reference (tests/test_equations_analytic.py checks
+them against analytic solutions); the compiled ones must give the same numbers
+to rounding: they do the same arithmetic, only the sums over links run in
+another order (tolerance 1e-12 of the largest value).
+"""
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import ClassVar
+
+import numpy as np
+import pytest
+
+import railmbs
+from railmbs import Body, Link, LinearLaw, Model, RunSettings, simulate
+from railmbs.compiled import SOURCE_OPS, _Src, cache_folder, compiled
+from railmbs.equations import Equations
+from railmbs.errors import ModelError, SimulationError
+from railmbs.integrate import (results_from_states, rk4, rk4_step_limit,
+                               static_equilibrium)
+from railmbs.laws import ForceLaw
+from railmbs.track import load_track
+
+ROOT = Path(__file__).resolve().parents[1]
+VEHICLES = ["gondola_loaded", "gondola_empty", "manchester_coach", "wheelset_rig"]
+TRACK = ROOT / "vehicles" / "tracks" / "ore_b176_low_1520.yaml"
+RTOL = 1e-12
+
+
+def vehicle_equations(name: str, speed: float = 20.0) -> Equations:
+    return Equations(railmbs.load(ROOT / "vehicles" / f"{name}.yaml"), speed,
+                     load_track(TRACK))
+
+
+def random_states(eq: Equations, n: int, seed: int):
+    """States around the nominal geometry: a few mm and mrad, a few cm/s; times
+    within the track."""
+    rng = np.random.default_rng(seed)
+    q = rng.normal(0.0, 3e-3, (n, eq.n_dof))
+    qd = rng.normal(0.0, 0.05, (n, eq.n_dof))
+    return rng.uniform(0.0, 5.0, n), q, qd
+
+
+def assert_close(actual, expected):
+    scale = np.max(np.abs(expected))
+    assert np.max(np.abs(actual - expected)) <= RTOL * scale
+
+
+# ------------------------------------------------------------- source ops
+@pytest.mark.parametrize("x", [-2.5, -1e-3, 0.0, 0.7, 3.0])
+def test_source_ops_print_what_they_compute(x):
+    ops = SOURCE_OPS
+    v = _Src("x")
+    cases = [(ops.abs(v), abs(x)), (ops.sqrt(ops.abs(v)), math.sqrt(abs(x))),
+             (ops.tanh(v), math.tanh(x)), (ops.minimum(v, 0.5), min(x, 0.5)),
+             (ops.maximum(v, -1.0), max(x, -1.0)), (ops.step(v), 1.0 if x > 0 else 0.0),
+             (ops.square(v), x * x), (2.0 - v / 4.0 * 3.0 + (-v), 2.0 - x / 4.0 * 3.0 - x),
+             (ops.minimum(v, math.inf), x), (ops.maximum(v, -math.inf), x)]
+    for expr, expected in cases:
+        assert eval(_Src.of(expr), {"math": math, "x": x}) == expected, _Src.of(expr)
+
+
+# ------------------------------------------------------- the equations
+@pytest.mark.parametrize("vehicle", VEHICLES)
+def test_valid_accelerations_match_numpy(vehicle):
+    eq = vehicle_equations(vehicle)
+    ce = compiled(eq)
+    for t, q, qd in zip(*random_states(eq, 4, seed=7)):
+        assert_close(ce.accelerations(t, q, qd), eq.accelerations(t, q, qd))
+
+
+@pytest.mark.parametrize("vehicle", ["gondola_loaded", "manchester_coach"])
+@pytest.mark.parametrize("friction,creep", [(True, True), (False, False), (False, True)])
+def test_valid_generalized_forces_match_numpy_with_switches(vehicle, friction, creep):
+    eq = vehicle_equations(vehicle)
+    ce = compiled(eq)
+    t, q, qd = (a[0] for a in random_states(eq, 1, seed=3))
+    assert_close(ce.generalized_forces(t, q, qd, friction, creep),
+                 eq.generalized_forces(t, q, qd, friction, creep))
+
+
+@pytest.mark.parametrize("vehicle", ["gondola_loaded", "wheelset_rig"])
+def test_valid_outputs_match_link_state(vehicle):
+    eq = vehicle_equations(vehicle)
+    t, q, qd = random_states(eq, 5, seed=11)
+    acc, delta, rate, force = compiled(eq).outputs(t, q, qd)
+    d_ref, r_ref, f_ref, _ = eq.link_state(t, q, qd)
+    for actual, expected in ((acc, eq.accelerations(t, q, qd)), (delta, d_ref),
+                             (rate, r_ref), (force, f_ref)):
+        assert_close(actual, expected)
+    # creep channels carry their creepages, as in link_state
+    creep = [i for i, c in enumerate(eq.channels) if c.endswith((".x", ".y"))]
+    assert creep and np.any(delta[:, creep] != 0.0)
+
+
+@dataclass(frozen=True)
+class CubicLaw(ForceLaw):
+    """A user law: S = k·Δ³ + c·|Δ'|·Δ' (the compiled equations print any law's
+    formula, not only the built-in ones)."""
+
+    k: float
+    c: float
+    kind: ClassVar[str] = "cubic_test"
+    parameters: ClassVar[tuple[str, ...]] = ("k", "c")
+
+    @staticmethod
+    def _evaluate(p, delta, rate, ops):
+        return p["k"] * delta * ops.square(delta) + p["c"] * ops.abs(rate) * rate
+
+
+def test_valid_user_law_compiled():
+    m = Model("cubic")
+    m.add_body(Body("mass", "generic", 50.0, free=["z", "y"]))
+    m.add_link(Link("cubic", "ground", "mass", "z", CubicLaw(1e9, 40.0)))
+    m.add_link(Link("lateral", "ground", "mass", "y", LinearLaw(1e5, 10.0)))
+    eq = Equations(m)
+    for t, q, qd in zip(*random_states(eq, 3, seed=5)):
+        assert_close(compiled(eq).accelerations(t, q, qd), eq.accelerations(t, q, qd))
+
+
+# ----------------------------------------------------------------- RK4
+def test_valid_rk4_compiled_matches_numpy_rk4():
+    """0.05 s of the loaded gondola from statics over ORE B176 at its stable step:
+    the two integrators agree to rounding (no amplification at a stable step)."""
+    eq = vehicle_equations("gondola_loaded")
+    st = static_equilibrium(eq)
+    y0 = np.concatenate([st.q, np.zeros(eq.n_dof)])
+    t1, s1 = rk4(eq, y0, 0.05, 1.25e-4, 1e-3)
+    t2, s2 = rk4(eq, y0, 0.05, 1.25e-4, 1e-3, compiled=False)
+    np.testing.assert_array_equal(t1, t2)
+    n = eq.n_dof
+    motion = np.max(np.abs(s2[:, :n] - s2[0, :n]))
+    assert motion > 1e-4                                       # it does move
+    assert np.max(np.abs(s1[:, :n] - s2[:, :n])) <= 1e-10 * motion
+    assert np.max(np.abs(s1[:, n:] - s2[:, n:])) <= 1e-10 * np.max(np.abs(s2[:, n:]))
+
+
+def test_valid_results_from_states_match_numpy():
+    eq = vehicle_equations("manchester_coach")
+    t, q, qd = random_states(eq, 4, seed=2)
+    states = np.concatenate([q, qd], axis=1)
+    a = results_from_states(eq, t, states, {})
+    b = results_from_states(eq, t, states, {}, compiled=False)
+    for x, y in ((a.accelerations, b.accelerations), (a.force, b.force),
+                 (a.deformation, b.deformation)):
+        assert_close(x, y)
+
+
+def oscillator(k: float, c: float, mass: float = 100.0) -> Model:
+    m = Model("oscillator")
+    m.add_body(Body("mass", "generic", mass, free=["z"]))
+    m.add_link(Link("spring", "ground", "mass", "z", LinearLaw(k, c)))
+    return m
+
+
+@pytest.mark.parametrize("engine_rk4", [True, False])
+def test_invalid_divergence_is_an_error_in_both_integrators(engine_rk4):
+    # 2 s steps on a 31.6 rad/s oscillator: |R| ≈ 600 per step, beyond 10 m in 3 steps
+    eq = Equations(oscillator(1e5, 0.0))
+    with pytest.raises(SimulationError, match=r"diverged at t = .* mass\.z"):
+        rk4(eq, np.array([0.01, 0.0]), 40.0, 2.0, compiled=engine_rk4)
+
+
+def test_invalid_nan_start_is_an_error():
+    eq = Equations(oscillator(1e5, 0.0))
+    with pytest.raises(SimulationError, match="NaN or infinite"):
+        rk4(eq, np.array([math.nan, 0.0]), 0.01, 1e-3)
+
+
+def test_valid_compiled_run_is_bit_identical_on_rerun():
+    settings = RunSettings(duration=0.02, dt=1.25e-4, output_interval=1e-3, speed=20.0)
+    model = railmbs.load(ROOT / "vehicles" / "gondola_loaded.yaml")
+    a = simulate(model, settings, load_track(TRACK))
+    b = simulate(model, settings, load_track(TRACK))
+    np.testing.assert_array_equal(a.coordinates, b.coordinates)
+    assert a.metadata["integrator"].startswith("rk4, compiled")
+    assert "numba" in a.metadata["versions"]
+
+
+# --------------------------------------------------- RK4 stability limit
+def rk4_real_limit() -> float:
+    """|z| where RK4's amplification (positive on the real axis) returns to 1:
+    R(z) = 1 ⇔ z·(z³/24 + z²/6 + z/2 + 1) = 0, the real root of the cubic."""
+    roots = np.roots([1 / 24, 1 / 6, 1 / 2, 1.0])
+    return float(-roots[np.abs(roots.imag) < 1e-12].real.min())
+
+
+def test_valid_step_limit_of_undamped_oscillator():
+    # λ = ±iω; RK4 is stable on the imaginary axis up to |z| = 2√2
+    k, mass = 1e5, 100.0
+    eq = Equations(oscillator(k, 0.0, mass))
+    lim = rk4_step_limit(eq, static_equilibrium(eq).q)
+    assert lim.dt_max == pytest.approx(2.0 * math.sqrt(2.0) / math.sqrt(k / mass), rel=1e-6)
+    assert lim.coordinate == "mass.z"
+
+
+def test_valid_step_limit_of_mass_on_damper():
+    # λ = −c/m (and 0): the real-axis limit 2.7853/|λ|
+    c, mass = 2e4, 100.0
+    eq = Equations(oscillator(0.0, c, mass))
+    lim = rk4_step_limit(eq, np.zeros(1), output_interval=1e-2)
+    assert rk4_real_limit() == pytest.approx(2.785293563, rel=1e-9)
+    assert lim.dt_max == pytest.approx(rk4_real_limit() * mass / c, rel=1e-6)
+    assert lim.eigenvalue.real == pytest.approx(-c / mass, rel=1e-6)
+    # recommended: the largest divisor of 10 ms at most 0.75 × 13.9 ms
+    assert lim.recommended == pytest.approx(1e-2)
+
+
+def test_valid_step_limit_of_loaded_gondola_is_its_friction_wedges():
+    """The stiffest mode of the loaded gondola at rest is the friction wedges in
+    stick (the bolster's roll between its wedges); without friction the limit is
+    several times larger."""
+    eq = vehicle_equations("gondola_loaded")
+    q0 = static_equilibrium(eq).q
+    lim = rk4_step_limit(eq, q0)
+    assert lim.eigenvalue.imag == 0.0 and lim.eigenvalue.real < -1e4
+    assert "bolster" in lim.coordinate
+    assert lim.recommended == pytest.approx(1.25e-4)
+    # the same linearisation with the wedges' friction coefficients at zero
+    import dataclasses
+    from railmbs.laws import DryFrictionLaw
+    m = railmbs.load(ROOT / "vehicles" / "gondola_loaded.yaml")
+    m2 = Model(m.name)
+    for b in m.bodies:
+        m2.add_body(b)
+    for link in m.links:
+        if isinstance(link.law, DryFrictionLaw):
+            link = dataclasses.replace(link, law=dataclasses.replace(
+                link.law, friction_coefficient=0.0))
+        m2.add_link(link)
+    eq2 = Equations(m2, 20.0, load_track(TRACK))
+    assert rk4_step_limit(eq2, q0).dt_max > 2.0 * lim.dt_max
+
+
+def test_invalid_step_beyond_stability_limit_is_refused():
+    with pytest.raises(ModelError, match=r"beyond the RK4 stability limit .* mass\.z"):
+        simulate(oscillator(1e5, 0.0), RunSettings(duration=1.0, dt=0.1, output_interval=0.1))
+    # just inside it the run is accepted and recorded
+    res = simulate(oscillator(1e5, 0.0), RunSettings(duration=1.0, dt=0.05,
+                                                     output_interval=0.05))
+    assert res.metadata["rk4_stability"]["dt_max_s"] == pytest.approx(
+        2.0 * math.sqrt(2.0) / math.sqrt(1e3), rel=1e-6)
+
+
+def test_valid_cache_folder_from_environment(monkeypatch, tmp_path):
+    monkeypatch.setenv("RAILMBS_CACHE", str(tmp_path))
+    assert cache_folder() == tmp_path
+    monkeypatch.delenv("RAILMBS_CACHE")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert cache_folder() == tmp_path / "xdg" / "railmbs"
