@@ -31,11 +31,13 @@ def test_bench_quick(tmp_path):
     assert "| target | measured | goal | met |" in p.stdout
     rep = json.loads(out.read_text())
     assert rep["duration_s"] == 0.05 and rep["exudyn_dt_s"] == 1e-3
-    assert _positive(rep["rk4_dt_s"])
+    # the RK4 step comes from the stability limit of the equations at statics
+    assert rep["rk4_dt_s"] == 1.25e-4
+    assert rep["rk4_stability"]["dt_max_s"] >= rep["rk4_dt_s"] / 0.75 - 1e-12
     for name in CASES:
         c = rep["cases"][name]
         assert not c["errors"], (name, c["errors"])
-        for key in ("wall_s", "real_time_factor", "steps_per_s", "peak_rss_mib"):
+        for key in ("wall_s", "real_time_factor", "steps_per_s", "peak_rss_mib", "first_run_s"):
             assert _positive(c[key]), (name, key, c[key])
         # the peak RSS holds Exudyn and numpy: tens of MiB at least, never a Python-only figure
         assert c["peak_rss_mib"] > 20.0

@@ -18,13 +18,16 @@ Every run is a fresh subprocess (``--worker``), so that the cases share no
 memory and the peak resident memory (``ru_maxrss`` of that process, which
 includes Exudyn's C++ allocations) belongs to that case alone. Wall time is
 the time of :func:`railmbs.simulate` (statics included), the median over the
-repeats. Agreement is the relative RMS of the dynamic part of every body
+repeats, each measured after a first run over one output interval in the same
+process; that first run's time is reported apart ("first run in a process":
+numba loading the compiled equations from its cache, ~1 s, paid once per
+process, not per run of a sweep). Agreement is the relative RMS of the dynamic part of every body
 coordinate against case (a) (:func:`railmbs.crosscheck.compare`).
 
 Step sizes: Exudyn generalized-alpha dt = 1e-3 s (``--dt``), checked against
-dt = 1e-4 s; RK4: the largest of 5e-4, 2e-4, 1e-4 s that stays stable in a
-pilot run (explicit RK4 is limited by the stiffest link, the Hertz contacts
-on the light track masses).
+dt = 1e-4 s; RK4: the step :func:`railmbs.integrate.rk4_step_limit` recommends
+(the equations linearised at statics; the loaded gondola's stiffest mode is its
+friction wedges in stick, λ ≈ −1.6e4 1/s, limit 1.74e-4 s, step 1.25e-4 s).
 
 Scaling: a train of N = 1, 2, 4, 8 cars joined by draft gears (see
 :func:`build_train`), 1 s simulated, Exudyn symbolic and the equations engine.
@@ -73,10 +76,6 @@ COUPLER_DAMPING = 5.0e4
 COUPLER_FRICTION = (0.3, 5.0e4)
 """(f, N in N): friction wedges of the gear, T = f·N = 15 kN constant (est.; the real gear's
 friction grows with its compression, a constant normal force is the benchmark's simplification)."""
-
-PILOT_LIMIT = 0.05
-"""m or rad: in the pilot no coordinate may move further from statics (the gondola's
-largest motions on this track are a few mm; an unstable RK4 step grows without bound)."""
 
 TARGETS = {
     "exudyn_symbolic_rtf": 10.0,
@@ -199,6 +198,13 @@ def worker(spec: dict) -> dict:
                            "tottime_s": v[2], "share": v[2] / total, "calls": v[1]}
                           for k, v in rows]
     else:
+        if spec.get("warm_up"):
+            # one output interval first: what a process pays once (numba loading the
+            # compiled equations from its cache, Exudyn's first system), reported apart
+            from dataclasses import replace
+            t0 = time.perf_counter()
+            simulate(model, replace(settings, duration=spec["output_interval"]), track)
+            out["first_run_s"] = time.perf_counter() - t0
         t0 = time.perf_counter()
         res = simulate(model, settings, track)
         wall = time.perf_counter() - t0
@@ -225,6 +231,19 @@ def worker(spec: dict) -> dict:
         np.savez(spec["save"], time=res.time, coordinates=res.coordinates,
                  bodies=np.array(res.bodies))
     return out
+
+
+STEP_MARGIN_TEXT = "railmbs.integrate.STEP_MARGIN, divisor of the output interval"
+
+
+def rk4_limit(output_interval: float):
+    """RK4 stability limit of the loaded gondola's equations at statics."""
+    import railmbs
+    from railmbs import load_track
+    from railmbs.equations import Equations
+    from railmbs.integrate import rk4_step_limit, static_equilibrium
+    eq = Equations(railmbs.load(VEHICLE), SPEED, load_track(TRACK))
+    return rk4_step_limit(eq, static_equilibrium(eq).q, output_interval)
 
 
 def run_worker(spec: dict) -> dict:
@@ -307,24 +326,14 @@ def main(argv: list[str] | None = None) -> int:
     print(f"railmbs benchmark: {report['vehicle']} at {SPEED} m/s on {report['track']}, "
           f"{duration} s simulated, output every {out_int * 1e3:g} ms", flush=True)
 
-    # RK4 step: the largest stable one in a pilot run
-    pilot = min(0.5, duration)
-    rk4_dt = None
-    rk4_tried = {}
-    for dt in (5e-4, 2e-4, 1e-4):
-        r = run_worker({"case": f"rk4-pilot-{dt:g}", "engine": "equations", "symbolic": True,
-                        "duration": pilot, "dt": dt, "output_interval": out_int})
-        if "error" not in r and not r["max_dynamic_m_rad"] < PILOT_LIMIT:
-            r["error"] = f"unstable: a coordinate moved {r['max_dynamic_m_rad']:.3g} m or rad"
-        rk4_tried[f"{dt:g}"] = "stable" if "error" not in r else r["error"]
-        if "error" not in r:
-            rk4_dt = dt
-            break
-    rk4_dt = rk4_dt or 5e-5
+    # RK4 step: the recommended one of the stability limit at statics
+    limit = rk4_limit(out_int)
+    rk4_dt = limit.recommended
     report["rk4_dt_s"] = rk4_dt
-    report["rk4_pilot"] = {"duration_s": pilot, "tried": rk4_tried}
-    print(f"Exudyn generalized-alpha dt = {args.dt:g} s; RK4 dt = {rk4_dt:g} s (largest stable "
-          f"in a {pilot} s pilot: {rk4_tried})", flush=True)
+    report["rk4_stability"] = limit.describe()
+    print(f"Exudyn generalized-alpha dt = {args.dt:g} s; RK4 dt = {rk4_dt:g} s (stability limit "
+          f"at statics {limit.dt_max:.3g} s, λ = {limit.eigenvalue.real:.4g} 1/s, mostly "
+          f"{limit.coordinate}; × {STEP_MARGIN_TEXT})", flush=True)
 
     for name, case in CASES.items():
         slow = name in ("exudyn-python", "equations-rk4")
@@ -335,7 +344,8 @@ def main(argv: list[str] | None = None) -> int:
         for i in range(n):
             r = run_worker({"case": name, "engine": case["engine"], "symbolic": case["symbolic"],
                             "duration": duration, "dt": dt, "output_interval": out_int,
-                            "save": save if i == 0 else None, "setup": i == 0})
+                            "save": save if i == 0 else None, "setup": i == 0,
+                            "warm_up": True})
             runs.append(r)
             if "error" in r:
                 break
@@ -351,7 +361,8 @@ def main(argv: list[str] | None = None) -> int:
                          peak_rss_mib=max(r["rss_peak_mib"] for r in ok),
                          rss_after_imports_mib=ok[0]["rss_imports_mib"],
                          connectors=ok[0].get("connectors"), save=save,
-                         setup_s=ok[0].get("setup_s"))
+                         setup_s=ok[0].get("setup_s"),
+                         first_run_s=statistics.median(r["first_run_s"] for r in ok))
             if entry["setup_s"] is not None and wall > entry["setup_s"]:
                 entry["integration_s"] = wall - entry["setup_s"]
                 entry["real_time_factor_integration"] = duration / entry["integration_s"]
@@ -402,7 +413,7 @@ def main(argv: list[str] | None = None) -> int:
         for n in cars:
             r = run_worker({"case": f"train-{n}-{name}", "engine": engine, "symbolic": True,
                             "duration": scaling_duration, "dt": dt, "output_interval": out_int,
-                            "cars": n})
+                            "cars": n, "warm_up": True})
             row = {"cars": n, "dt_s": dt}
             if "error" in r:
                 row["error"] = r["error"]
@@ -457,40 +468,41 @@ def main(argv: list[str] | None = None) -> int:
                           f"Newton iterations/step, {nw['jacobians']} Jacobians in {nw['steps']} "
                           f"steps, {p['dof']} DOF; wall {p['wall_s']:.2f} s for "
                           f"{min(duration, 1.0)} s incl. statics")
-    if report["target_results"][2]["met"] is False:
-        p = run_worker({"case": "profile-equations", "engine": "equations", "symbolic": True,
-                        "duration": min(duration, 0.2), "dt": rk4_dt, "output_interval": out_int,
-                        "profile": True})
-        report["profile_equations"] = p
-        if "profile" in p:
-            top = ", ".join(f"{e['function']} {e['share']:.0%}" for e in p["profile"][:4])
-            limits.append(f"equations RK4 (dt {rk4_dt:g} s, {int(1 / rk4_dt) * 4} force "
-                          f"evaluations per simulated s): cProfile tottime {top}")
+    e = c["equations-rk4"]
+    if report["target_results"][2]["met"] is False and "integration_s" in e:
+        per_eval = e["integration_s"] / (4 * e["steps"])
+        limits.append(f"equations RK4: dt {rk4_dt:g} s set by the stability limit "
+                      f"{limit.dt_max:.3g} s (λ = {limit.eigenvalue.real:.4g} 1/s, "
+                      f"{limit.coordinate}); {4 * e['steps']} compiled evaluations at "
+                      f"{per_eval * 1e6:.2f} µs each incl. the RK4 step")
     report["limits"] = limits
 
     # table
     print()
     print(f"machine: {report['machine']}")
     print(f"steps: Exudyn generalized-alpha dt = {args.dt:g} s (cases a, b, d); RK4 dt = "
-          f"{rk4_dt:g} s (case c); wall = simulate() incl. statics, median of the repeats; "
-          "memory = peak RSS of a fresh process per run")
+          f"{rk4_dt:g} s (case c); wall = simulate() incl. statics, median of the repeats, "
+          "each in a fresh process after a first run over one output interval (its time: "
+          "'first run in a process', the one-off loading of compiled code); "
+          "memory = peak RSS of that process")
     print()
-    hdr = ("| case | dt (s) | runs | wall (s) | setup (s) | real-time × | real-time × w/o setup "
-           "| steps/s | peak RSS (MiB) | worst rel. RMS vs (a) | median rel. RMS |")
+    hdr = ("| case | dt (s) | runs | wall (s) | first run in a process (s) | setup (s) | "
+           "real-time × | real-time × w/o setup | steps/s | peak RSS (MiB) | "
+           "worst rel. RMS vs (a) | median rel. RMS |")
     print(hdr)
-    print("|" + "---|" * 11)
+    print("|" + "---|" * 12)
     for name, e in c.items():
         ag = e.get("agreement", {})
         runs = f"{e['repeats']}" + ("" if e["repeats"] >= e["repeats_requested"] else
                                     f" (of {e['repeats_requested']}, slow)")
         if "wall_s" not in e:
-            print(f"| {e['label']} | {e['dt_s']:g} | 0 | FAILED: {e['errors']} | | | | | | | |")
+            print(f"| {e['label']} | {e['dt_s']:g} | 0 | FAILED: {e['errors']} | | | | | | | | |")
             continue
         worst = ("reference" if name == "exudyn-symbolic" else
                  f"{_fmt(ag.get('worst_relative_rms'), '.2e')} ({ag.get('worst_at', '')})")
         med = "—" if name == "exudyn-symbolic" else _fmt(ag.get("median_relative_rms"), ".2e")
         print(f"| {e['label']} | {e['dt_s']:g} | {runs} | {e['wall_s']:.2f} | "
-              f"{_fmt(e.get('setup_s'), '.2f')} | {e['real_time_factor']:.2f} | "
+              f"{_fmt(e.get('first_run_s'), '.2f')} | {_fmt(e.get('setup_s'), '.2f')} | {e['real_time_factor']:.2f} | "
               f"{_fmt(e.get('real_time_factor_integration'), '.2f')} | {e['steps_per_s']:.0f} | {e['peak_rss_mib']:.0f} | "
               f"{worst} | {med} |")
     print()
