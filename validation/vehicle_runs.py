@@ -36,10 +36,12 @@ ROOT = Path(__file__).resolve().parent.parent
 TRACK = ROOT / "vehicles" / "tracks" / "ore_b176_low_1520.yaml"
 SPEEDS = {"gondola_loaded": 20.0, "gondola_empty": 20.0, "manchester_coach": 40.0,
           "wheelset_rig": 5.0}
-ENGINES = {"equations": dict(engine="equations", dt=2e-4),
+ENGINES = {"equations": dict(engine="equations", dt=1e-4),
            "exudyn": dict(engine="exudyn", dt=1e-3)}
-"""Step sizes: RK4 needs 2e-4 s for the stiffest contact; generalized-alpha at 1e-3 s
-agrees with 1e-4 s to about 1 % (validation/bench.py)."""
+"""Step sizes: RK4 1e-4 s, within the stability limit of every shipped vehicle (the
+loaded gondola's is the smallest, 1.74e-4 s: its friction wedges in stick; 2e-4 s,
+used before, made that mode chatter); generalized-alpha at 1e-3 s agrees with
+1e-4 s to about 1 % (validation/bench.py)."""
 
 
 def wheel_channels(model: rm.Model) -> list[str]:
