@@ -713,7 +713,8 @@ class ExudynModel:
                 f, m = self._group_forces(prepared, d, v, rot, ops)
                 return [ops.raw(c) for c in f + m]
             # joint frame (marker 0) → fixed axes: a = R·a_local
-            R = [[w(rotJ0[i, j]) for j in range(3)] for i in range(3)]
+            r0 = rotJ0 if self.symbolic else np.asarray(rotJ0)
+            R = [[w(r0[i, j]) for j in range(3)] for i in range(3)]
             dl = [w(displacement[i]) for i in range(3)]
             vl = [w(velocity[i]) for i in range(3)]
             wl = [w(angularVelocity[i]) for i in range(3)]

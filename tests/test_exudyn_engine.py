@@ -295,3 +295,42 @@ class TestInputTable:
             if symbolic:
                 got = [g.Evaluate() for g in got]
             assert got == row
+
+
+def pad_model() -> rm.Model:
+    """Two bodies on a pad whose yaw friction takes the pad's vertical force: a group
+    that needs the relative rotation, with marker 0 on a body that can rotate."""
+    m = rm.Model("pad")
+    m.add_body(rm.Body("lower", "generic", 800.0, (80.0, 90.0, 100.0), (0.0, 0.0, -0.5)))
+    m.add_body(rm.Body("upper", "generic", 5000.0, (900.0, 800.0, 700.0), (0.0, 0.0, -1.0)))
+    p = (0.2, 0.1, -0.8)
+    m.add_link(rm.Link("pad_z", "lower", "upper", "z", rm.LinearLaw(2.0e7, 1.0e4), p))
+    m.add_link(rm.Link("pad_yaw", "lower", "upper", "yaw",
+                       rm.DryFrictionLaw(0.05, normal_link="pad_z",
+                                         regularisation_velocity=0.01), p))
+    return m
+
+
+class TestRotatedGroup:
+    """Marker 0 on a rotating body: the inputs and outputs are rotated between the
+    joint frame and the fixed axes; symbolic and Python user functions agree."""
+
+    def test_valid_symbolic_and_python_agree_at_a_state(self):
+        import exudyn as exu
+        got = []
+        for symbolic in (True, False):
+            xm = xe.ExudynModel(pad_model(), V, symbolic=symbolic)
+            mbs = xm.mbs
+            cur = exu.ConfigurationType.Current
+            q = np.zeros(len(mbs.systemData.GetODE2Coordinates(configuration=cur)))
+            v = np.zeros_like(q)
+            lo, up = (mbs.GetNodeODE2Index(xm.node_of[n]) for n in ("lower", "upper"))
+            q[lo + 3: lo + 6] = [0.01, -0.02, 0.03]           # the lower body rotated
+            q[up + 2], q[up + 5], v[up + 5] = -0.003, 0.002, 0.05
+            mbs.systemData.SetODE2Coordinates(q.tolist(), configuration=cur)
+            mbs.systemData.SetODE2Coordinates_t(v.tolist(), configuration=cur)
+            item = connector(xm, "pad_yaw")[0]
+            # (Exudyn's TorqueLocal output leaves out the user function; ForceLocal has it)
+            got.append(np.asarray(mbs.GetObjectOutput(item, exu.OutputVariableType.ForceLocal)))
+        np.testing.assert_allclose(got[0], got[1], rtol=1e-12, atol=1e-9)
+        assert abs(got[0][2]) > 1e3
