@@ -492,6 +492,16 @@ class CompiledEquations:
         self.module = load_module(module_source(eq))
         self.data = model_data(eq)
         self._static_data: dict[tuple[bool, bool], tuple] = {}
+        self._last_inputs: tuple[float, np.ndarray, np.ndarray] | None = None
+
+    def _inputs(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Track inputs at t, kept for the next call at the same t (statics and the
+        stability limit evaluate hundreds of states at t = 0)."""
+        if self._last_inputs is None or self._last_inputs[0] != t:
+            u, ud = self.eq.excitation(t)
+            self._last_inputs = (t, np.ascontiguousarray(u, dtype=float),
+                                 np.ascontiguousarray(ud, dtype=float))
+        return self._last_inputs[1], self._last_inputs[2]
 
     def generalized_forces(self, t: float, q: np.ndarray, qd: np.ndarray,
                            friction: bool = True, creep: bool = True) -> np.ndarray:
@@ -500,12 +510,10 @@ class CompiledEquations:
         key = (bool(friction), bool(creep))
         if key not in self._static_data:
             self._static_data[key] = model_data(self.eq, friction, creep, unit_mass=True)
-        u, ud = self.eq.excitation(t)
+        u, ud = self._inputs(t)
         out = np.empty(self.eq.n_dof)
         self.module.accelerations(np.ascontiguousarray(q, dtype=float),
-                                  np.ascontiguousarray(qd, dtype=float),
-                                  np.ascontiguousarray(u, dtype=float),
-                                  np.ascontiguousarray(ud, dtype=float), out,
+                                  np.ascontiguousarray(qd, dtype=float), u, ud, out,
                                   self._static_data[key])
         return out
 
@@ -537,12 +545,10 @@ class CompiledEquations:
 
     def accelerations(self, t: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
         """q'' (n_dof,) at one state (m/s², rad/s²), as :meth:`Equations.accelerations`."""
-        u, ud = self.eq.excitation(t)
+        u, ud = self._inputs(t)
         acc = np.empty(self.eq.n_dof)
         self.module.accelerations(np.ascontiguousarray(q, dtype=float),
-                                  np.ascontiguousarray(qd, dtype=float),
-                                  np.ascontiguousarray(u, dtype=float),
-                                  np.ascontiguousarray(ud, dtype=float), acc, self.data)
+                                  np.ascontiguousarray(qd, dtype=float), u, ud, acc, self.data)
         return acc
 
     def stage_inputs(self, first_step: int, n_steps: int, dt: float
