@@ -42,8 +42,9 @@ solution, so that their pull on the equilibrium vanishes (each pass divides
 it by k/k_hold, 1e4 or more for vehicle links).
 
 Link channels in the results (deformation, force) are evaluated from
-Exudyn's body motions with the model's laws and eq. 4 kinematics
-(:meth:`railmbs.equations.Equations.link_state`); body coordinates,
+Exudyn's body motions with the model's laws and eq. 4 kinematics (the
+compiled :meth:`railmbs.compiled.CompiledEquations.outputs`, which equal
+:meth:`railmbs.equations.Equations.link_state`); body coordinates,
 velocities and accelerations are Exudyn's own.
 """
 
@@ -71,6 +72,7 @@ from exudyn.itemInterface import (LoadCoordinate, LoadMassProportional,  # noqa:
 from exudyn.utilities import CreateSymbolicUserFunction  # noqa: E402
 
 from railmbs.bodies import COORDINATES, GROUND, Body, BodyKind  # noqa: E402
+from railmbs.compiled import compiled  # noqa: E402
 from railmbs.equations import Equations  # noqa: E402
 from railmbs.errors import ModelError, SimulationError  # noqa: E402
 from railmbs.integrate import (DIVERGENCE_LIMIT, _check_times,  # noqa: E402
@@ -952,7 +954,9 @@ def _check_finite(name: str, times: np.ndarray, q: np.ndarray, qd: np.ndarray) -
 def _results(eq: Equations, times: np.ndarray, q: np.ndarray, qd: np.ndarray,
              qdd: np.ndarray, meta: dict) -> Results:
     mask = eq.free_mask
-    deform, _, force, _ = eq.link_state(times, q[:, mask], qd[:, mask])
+    # the same channels as Equations.link_state, by the compiled equations (0.05 s
+    # instead of 0.5 s for 10 001 outputs of the loaded gondola)
+    _, deform, _, force = compiled(eq).outputs(times, q[:, mask], qd[:, mask])
     return Results(times, list(eq.body_names), q, qd, qdd, list(eq.channels), deform, force,
                    meta)
 
@@ -964,7 +968,8 @@ def _simulate_equations(model: Model, settings: Any, track: Track, solver: Any,
     eq.excitation.check(settings.duration)
     n = eq.n_dof
     q0 = np.zeros(n)
-    extra: dict = {"exudyn": {"object": "ObjectGenericODE2 with the equations as forces"}}
+    extra: dict = {"exudyn": {"object": "ObjectGenericODE2 with the equations as forces "
+                              "(railmbs.compiled, called from a Python user function)"}}
     if settings.start == "static":
         st = static_equilibrium(eq)
         q0 = st.q
@@ -976,8 +981,10 @@ def _simulate_equations(model: Model, settings: Any, track: Track, solver: Any,
                                        initialCoordinates=q0.tolist(),
                                        initialCoordinates_t=[0.0] * n))
 
+    ce = compiled(eq)
+
     def forces(mbs, t, itemNumber, q, q_t):
-        return eq.generalized_forces(t, np.asarray(q), np.asarray(q_t))
+        return ce.generalized_forces(t, np.asarray(q), np.asarray(q_t))
 
     mbs.AddObject(ObjectGenericODE2(nodeNumbers=[node], massMatrix=np.diag(eq.mass),
                                     forceUserFunction=forces))
