@@ -160,6 +160,36 @@ def _rk4_amplification(z: np.ndarray) -> np.ndarray:
     return np.abs(1.0 + z + z ** 2 / 2.0 + z ** 3 / 6.0 + z ** 4 / 24.0)
 
 
+RK4_RADIUS_RATIO = 0.88
+"""The boundary of RK4's stability region in the left half-plane lies between
+|z| = 2.616 (at 120°) and 2.960 (at 100°) from the origin; a mode smaller than 0.88
+of the largest (2.616 / 2.960 = 0.884) is stable whenever the largest is."""
+
+DENSE_EIGENVALUES = 400
+"""Up to this many first-order states the stability limit takes all eigenvalues
+(numpy, dense); above it only the largest ones (ARPACK via scipy)."""
+
+
+def _largest_eigenvalues(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenvalues (and vectors) of A that can limit RK4's step: all of them for a
+    small A, else the largest in magnitude down to :data:`RK4_RADIUS_RATIO` of the
+    largest (the dense solution costs n³: 1.8 s for an 8-car train, 1152 states)."""
+    size = A.shape[0]
+    if size <= DENSE_EIGENVALUES:
+        return np.linalg.eig(A)
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.linalg import eigs
+    sparse = csr_matrix(A)
+    k = 16
+    while 2 * k < size:
+        lam, vec = eigs(sparse, k=k, which="LM", v0=np.ones(size), tol=1e-8)
+        mag = np.abs(lam)
+        if mag.min() < RK4_RADIUS_RATIO * mag.max():
+            return lam, vec
+        k *= 2
+    return np.linalg.eig(A)
+
+
 def rk4_step_limit(eq: Equations, q0: np.ndarray, output_interval: float = 1e-3,
                    compiled: bool = True) -> StepLimit:
     """The largest stable RK4 step of the equations linearised about q0.
@@ -201,7 +231,7 @@ def rk4_step_limit(eq: Equations, q0: np.ndarray, output_interval: float = 1e-3,
         dq[j] = h
         A[n:, j] = (forces(0.0, q0 + dq, z) - f0) / h / eq.mass
         A[n:, n + j] = (forces(0.0, q0, dq) - f0) / h / eq.mass
-    lam, vec = np.linalg.eig(A)
+    lam, vec = _largest_eigenvalues(A)
 
     def worst(dt: float) -> float:
         exact = np.maximum(1.0, np.exp(lam.real * dt))

@@ -236,6 +236,19 @@ def test_valid_step_limit_of_loaded_gondola_is_its_friction_wedges():
     assert rk4_step_limit(eq2, q0).dt_max > 2.0 * lim.dt_max
 
 
+def test_valid_step_limit_from_largest_eigenvalues_equals_dense(monkeypatch):
+    """Large models take only the largest eigenvalues (ARPACK); on the loaded gondola
+    (144 states) both ways give the same limit."""
+    import railmbs.integrate as integrate
+    eq = vehicle_equations("gondola_loaded")
+    q0 = static_equilibrium(eq).q
+    dense = rk4_step_limit(eq, q0)
+    monkeypatch.setattr(integrate, "DENSE_EIGENVALUES", 0)
+    sparse = rk4_step_limit(eq, q0)
+    assert sparse.dt_max == pytest.approx(dense.dt_max, rel=1e-9)
+    assert sparse.coordinate == dense.coordinate
+
+
 def test_invalid_step_beyond_stability_limit_is_refused():
     with pytest.raises(ModelError, match=r"beyond the RK4 stability limit .* mass\.z"):
         simulate(oscillator(1e5, 0.0), RunSettings(duration=1.0, dt=0.1, output_interval=0.1))
