@@ -5,18 +5,16 @@ vectorised numpy; for one state of a vehicle (some 70 coordinates, 100
 links) that is mostly Python overhead on small arrays, about 0.5 ms per
 evaluation. Here the same equations run as loops compiled by numba:
 
-* deformations and rates (eq. 4): the displacement of each attachment point
-  once per pair of objects and points, each channel taking its component;
-  track inputs subtracted;
+* deformations and rates of every channel from the :class:`Equations` rows
+  (eq. 4), track inputs subtracted;
 * every force law by its own ``_evaluate`` (:mod:`railmbs.laws`): the
   formula is printed as Python source by :data:`SOURCE_OPS` (elementary
   functions that write text instead of computing, as the Exudyn translation
   records the same formula into C++) into one loop per law class, over the
   links of that class; creepages by :func:`railmbs.equations.creepages`, the
   same way;
-* forces and moments (eq. 5): the channels of a pair add to one force F,
-  the objects receive ±F and ±r × F with the arm r = L + ω×L; q'' = force /
-  mass (eq. 6);
+* forces and moments on every object with the arm r = L + ω×L (eq. 5), and
+  q'' = force / mass (eq. 6);
 * the fixed-step RK4 of :func:`railmbs.integrate.rk4`, with the track inputs
   of every stage tabulated by numpy beforehand, a chunk of steps at a time.
 
@@ -147,113 +145,52 @@ SOURCE_OPS = SourceOps()
 # These are compiled as they stand (numba.njit) in the generated module; they
 # are plain Python, so they can also be read and stepped through here.
 
-def kinematics(q, qd, u, ud, pair, arm, gptr, gch, gax, ang, excited, qx, vx, delta, rate):
-    """Δ and Δ' of every channel (eq. 4), track inputs subtracted.
-
-    Channels are grouped by the pair of objects and points they join: ``pair[g, e]``
-    holds the indices in q of the x, y, z, θ, φ, ψ of end e (0: object 1,
-    1: object 2) of group g, ``arm[g, e]`` its arm L; group g's translational
-    channels are ``gch[gptr[g]:gptr[g+1]]`` along axes ``gax``. The point's
-    displacement is computed once per group end:
-
-        dX = X + L_Z·φ − L_Y·ψ,  dY = Y + L_X·ψ − L_Z·θ,  dZ = Z − L_X·φ + L_Y·θ
-
-    An angular channel (``ang``: channel, index of object 2's angle, of object 1's)
-    is the difference of the angles. A locked coordinate or the ground has the
-    index n_dof: a zero appended to ``qx`` (q) and ``vx`` (q')."""
-    n = q.size
-    for i in range(n):
-        qx[i] = q[i]
-        vx[i] = qd[i]
-    qx[n] = 0.0
-    vx[n] = 0.0
-    for g in range(pair.shape[0]):
-        dx = 0.0
-        dy = 0.0
-        dz = 0.0
-        vx_ = 0.0
-        vy = 0.0
-        vz = 0.0
-        for e in range(2):
-            sign = -1.0 if e == 0 else 1.0
-            lx = arm[g, e, 0]
-            ly = arm[g, e, 1]
-            lz = arm[g, e, 2]
-            dx += sign * (qx[pair[g, e, 0]] + lz * qx[pair[g, e, 4]] - ly * qx[pair[g, e, 5]])
-            dy += sign * (qx[pair[g, e, 1]] + lx * qx[pair[g, e, 5]] - lz * qx[pair[g, e, 3]])
-            dz += sign * (qx[pair[g, e, 2]] - lx * qx[pair[g, e, 4]] + ly * qx[pair[g, e, 3]])
-            vx_ += sign * (vx[pair[g, e, 0]] + lz * vx[pair[g, e, 4]] - ly * vx[pair[g, e, 5]])
-            vy += sign * (vx[pair[g, e, 1]] + lx * vx[pair[g, e, 5]] - lz * vx[pair[g, e, 3]])
-            vz += sign * (vx[pair[g, e, 2]] - lx * vx[pair[g, e, 4]] + ly * vx[pair[g, e, 3]])
-        for k in range(gptr[g], gptr[g + 1]):
-            c = gch[k]
-            a = gax[k]
-            if a == 0:
-                delta[c] = dx
-                rate[c] = vx_
-            elif a == 1:
-                delta[c] = dy
-                rate[c] = vy
-            else:
-                delta[c] = dz
-                rate[c] = vz
-    for k in range(ang.shape[0]):
-        delta[ang[k, 0]] = qx[ang[k, 1]] - qx[ang[k, 2]]
-        rate[ang[k, 0]] = vx[ang[k, 1]] - vx[ang[k, 2]]
+def kinematics(q, qd, u, ud, ptr, col, coef, excited, delta, rate):
+    """Δ and Δ' of every channel (eq. 4; the rows as a sparse matrix over q), track
+    inputs subtracted."""
+    for c in range(ptr.size - 1):
+        d = 0.0
+        r = 0.0
+        for k in range(ptr[c], ptr[c + 1]):
+            d += coef[k] * q[col[k]]
+            r += coef[k] * qd[col[k]]
+        delta[c] = d
+        rate[c] = r
     for k in range(excited.size):
         delta[excited[k]] -= u[k]
         rate[excited[k]] -= ud[k]
 
 
-def body_accelerations(force, pair, arm, gptr, gch, gax, ang, weight, mass, qx, ax, acc):
+def body_accelerations(force, q, fptr, fch, fcoef, rot, weight, mass, qx, acc):
     """Forces and moments of every channel on its objects, then q'' = (W + ΣS) / m
     (eq. 5-6).
 
-    Per group (see :func:`kinematics`) the channels' forces add to one vector F
-    along the axes; object 1 receives +F and the moment r × F, object 2 −F and
-    −r × F, with the arm r = L + ω×L rotated by the object's angles ω = (θ, φ, ψ).
-    An angular channel's moment S acts on object 1 and −S on object 2. Forces on
-    a locked coordinate or the ground go to the sink ``ax[n_dof]`` (``qx`` must
-    hold q with a zero appended, as :func:`kinematics` leaves it)."""
+    Sparse rows by coordinate i: entries fptr[i] … fptr[i+1] − 1 name a channel
+    ``fch`` and four coefficients a0 … a3 (``fcoef``), the contribution being
+    S·(a0 + a1·θ + a2·φ + a3·ψ) with the angles of the coordinate's own object
+    (``rot[i]``: their indices in ``qx``, q with a zero appended for a locked
+    angle). For a force along its axis a0 = ±1 (+ on object 1, − on object 2);
+    for its moment the a's are the components of the arm r = L + ω×L that
+    r × S·e_axis takes; for an angular channel's moment a0 = ±1."""
     n = acc.size
     for i in range(n):
-        ax[i] = weight[i]
-    for g in range(pair.shape[0]):
-        f0 = 0.0
-        f1 = 0.0
-        f2 = 0.0
-        for k in range(gptr[g], gptr[g + 1]):
-            s = force[gch[k]]
-            a = gax[k]
-            if a == 0:
-                f0 += s
-            elif a == 1:
-                f1 += s
-            else:
-                f2 += s
-        for e in range(2):
-            sign = 1.0 if e == 0 else -1.0
-            lx = arm[g, e, 0]
-            ly = arm[g, e, 1]
-            lz = arm[g, e, 2]
-            th = qx[pair[g, e, 3]]
-            ph = qx[pair[g, e, 4]]
-            ps = qx[pair[g, e, 5]]
-            rx = lx + (ph * lz - ps * ly)
-            ry = ly + (ps * lx - th * lz)
-            rz = lz + (th * ly - ph * lx)
-            ax[pair[g, e, 0]] += sign * f0
-            ax[pair[g, e, 1]] += sign * f1
-            ax[pair[g, e, 2]] += sign * f2
-            ax[pair[g, e, 3]] += sign * (ry * f2 - rz * f1)
-            ax[pair[g, e, 4]] += sign * (rz * f0 - rx * f2)
-            ax[pair[g, e, 5]] += sign * (rx * f1 - ry * f0)
-    for k in range(ang.shape[0]):
-        s = force[ang[k, 0]]
-        ax[ang[k, 2]] += s
-        ax[ang[k, 1]] -= s
+        qx[i] = q[i]
+    qx[n] = 0.0
     for i in range(n):
-        acc[i] = ax[i] / mass[i]
+        th = qx[rot[i, 0]]
+        ph = qx[rot[i, 1]]
+        ps = qx[rot[i, 2]]
+        s0 = 0.0
+        s1 = 0.0
+        s2 = 0.0
+        s3 = 0.0
+        for k in range(fptr[i], fptr[i + 1]):
+            s = force[fch[k]]
+            s0 += fcoef[k, 0] * s
+            s1 += fcoef[k, 1] * s
+            s2 += fcoef[k, 2] * s
+            s3 += fcoef[k, 3] * s
+        acc[i] = (weight[i] + (s0 + (s1 * th + s2 * ph + s3 * ps))) / mass[i]
 
 
 def rk4_steps(y, dt, n_steps, every, u, ud, states, limit, data):
@@ -316,7 +253,7 @@ def outputs(q, qd, u, ud, data, acc, delta, rate, force):
     for k in range(q.shape[0]):
         accelerations(q[k], qd[k], u[k], ud[k], work, data)
         acc[k, :] = work
-        d, r, s = data[-6], data[-5], data[-4]
+        d, r, s = data[-4], data[-3], data[-2]
         for c in range(nc):
             delta[k, c] = d[c]
             rate[k, c] = r[c]
@@ -383,10 +320,9 @@ def module_source(eq: Equations) -> str:
         lines += [inspect.getsource(fn), ""]
         names.append(fn.__name__)
     body = ["def accelerations(q, qd, u, ud, acc, data):",
-            "    (pair, arm, gptr, gch, gax, ang, excited, weight, mass,",
-            "     groups, friction, creep, switch, delta, rate, force, qx, vx, ax) = data",
-            "    kinematics(q, qd, u, ud, pair, arm, gptr, gch, gax, ang, excited, qx, vx, "
-            "delta, rate)"]
+            "    (ptr, col, coef, excited, fptr, fch, fcoef, rot, weight, mass,",
+            "     groups, friction, creep, switch, delta, rate, force, qx) = data",
+            "    kinematics(q, qd, u, ud, ptr, col, coef, excited, delta, rate)"]
     for k, g in enumerate(eq.groups):
         name = f"law_{k}_{g.cls.__name__}"
         lines += _law_loop(name, g.cls) + [""]
@@ -402,8 +338,7 @@ def module_source(eq: Equations) -> str:
         names.append("creep_law")
         body.append("    creep_law(creep[0], creep[1], creep[2], creep[3], creep[4], creep[5], "
                     "creep[6], switch[1], q, delta, rate, force)")
-    body.append("    body_accelerations(force, pair, arm, gptr, gch, gax, ang, weight, mass, qx, "
-                "ax, acc)")
+    body.append("    body_accelerations(force, q, fptr, fch, fcoef, rot, weight, mass, qx, acc)")
     lines += body + [""]
     names.append("accelerations")
     lines += [f"{n} = numba.njit(cache=True, error_model='numpy')({n})" for n in names]
@@ -420,26 +355,46 @@ def model_data(eq: Equations, friction: bool = True, creep: bool = True,
     nb, nc = eq.n_bodies, eq.n_channels
     qmap = -np.ones((nb + 1, 6), dtype=np.int64)        # ground row last: never free
     qmap[:nb][eq.free_mask] = np.arange(eq.n_dof)
-    sink = eq.n_dof
-    index_of = np.where(qmap < 0, sink, qmap)         # locked / ground: the zero and sink
-    # translational channels grouped by (object 1, object 2, arm 1, arm 2)
-    groups_of: dict[tuple, list[tuple[int, int]]] = {}
-    angular = []
+    # eq. 4 rows over q as a sparse matrix (compressed rows)
+    ptr, col, coef = [0], [], []
     for c in range(nc):
-        if eq.moment_dir[c].any():
-            a = int(eq.moment_dir[c].argmax())
-            angular.append((c, index_of[eq.end2[c], 3 + a], index_of[eq.end1[c], 3 + a]))
-            continue
-        key = (int(eq.end1[c]), int(eq.end2[c]), tuple(eq.arms1[c]), tuple(eq.arms2[c]))
-        groups_of.setdefault(key, []).append((c, int(eq.force_dir[c].argmax())))
-    keys = list(groups_of)
-    pair = np.array([[index_of[k[0]], index_of[k[1]]] for k in keys],
-                    dtype=np.uint64).reshape(-1, 2, 6)
-    arm = np.array([[k[2], k[3]] for k in keys], dtype=float).reshape(-1, 2, 3)
-    gptr = np.cumsum([0] + [len(groups_of[k]) for k in keys])
-    gch = [c for k in keys for c, _ in groups_of[k]]
-    gax = [a for k in keys for _, a in groups_of[k]]
-    ang = np.array(angular, dtype=np.uint64).reshape(-1, 3)
+        for sign, rows, ends in ((1.0, eq.rows2, eq.end2), (-1.0, eq.rows1, eq.end1)):
+            for k in range(6):
+                i = qmap[ends[c], k]
+                if rows[c, k] != 0.0 and i >= 0:
+                    col.append(i)
+                    coef.append(sign * rows[c, k])
+        ptr.append(len(col))
+    # forces and moments by coordinate: entries (channel, a0..a3), see body_accelerations
+    entries: list[list[tuple[int, list[float]]]] = [[] for _ in range(eq.n_dof)]
+    # r × e_a: its two components (moment axis, sign, component of r) for a force along a
+    cross = {0: ((4, 1.0, 2), (5, -1.0, 1)), 1: ((3, -1.0, 2), (5, 1.0, 0)),
+             2: ((3, 1.0, 1), (4, -1.0, 0))}
+    for c in range(nc):
+        for sign, ends, arms in ((1.0, eq.end1, eq.arms1), (-1.0, eq.end2, eq.arms2)):
+            b = int(ends[c])
+            if b == nb:
+                continue
+            lx, ly, lz = arms[c]
+            # r = L + ω×L: constant and coefficients of θ, φ, ψ, per component
+            r = ((lx, 0.0, lz, -ly), (ly, -lz, 0.0, lx), (lz, ly, -lx, 0.0))
+            if eq.force_dir[c].any():
+                a = int(eq.force_dir[c].argmax())
+                parts = [(a, [sign, 0.0, 0.0, 0.0])]
+                parts += [(m_axis, [sign * m_sign * x for x in r[comp]])
+                          for m_axis, m_sign, comp in cross[a]]
+            else:
+                parts = [(3 + int(eq.moment_dir[c].argmax()), [sign, 0.0, 0.0, 0.0])]
+            for k, co in parts:
+                i = qmap[b, k]
+                if i >= 0:
+                    entries[i].append((c, co))
+    fptr = np.cumsum([0] + [len(e) for e in entries])
+    fch = [c for e in entries for c, _ in e]
+    fcoef = np.array([co for e in entries for _, co in e], dtype=float).reshape(-1, 4)
+    body_of = np.nonzero(eq.free_mask)[0]
+    rot = qmap[body_of][:, 3:6]
+    rot[rot < 0] = eq.n_dof                              # a locked angle: the zero of qx
 
     def params(g: Any) -> np.ndarray:
         cols = [np.asarray(g.params[n], dtype=float) for n in g.cls.parameters]
@@ -467,11 +422,10 @@ def model_data(eq: Equations, friction: bool = True, creep: bool = True,
         g = eq.creep
         creep_data = (index(g.channels[:, 0]), index(g.channels[:, 1]), params(g), index(eq.creep_load),
                  i64(qmap[eq.creep_wheel, 5]), f64(eq.creep_side), float(eq.speed))
-    return (pair, arm, i64(gptr), index(gch), i64(gax), ang, index(eq.excited_channels),
-            f64(eq.weight[eq.free_mask]), np.ones(eq.n_dof) if unit_mass else f64(eq.mass),
+    return (i64(ptr), index(col), f64(coef), index(eq.excited_channels), i64(fptr), index(fch),
+            f64(fcoef), index(rot), f64(eq.weight[eq.free_mask]), np.ones(eq.n_dof) if unit_mass else f64(eq.mass),
             groups, friction_data, creep_data, np.array([float(friction), float(creep)]),
-            np.zeros(nc), np.zeros(nc), np.zeros(nc), np.zeros(eq.n_dof + 1),
-            np.zeros(eq.n_dof + 1), np.zeros(eq.n_dof + 1))
+            np.zeros(nc), np.zeros(nc), np.zeros(nc), np.zeros(eq.n_dof + 1))
 
 
 # -------------------------------------------------------------- compilation
