@@ -17,7 +17,8 @@ import pytest
 
 import railmbs
 from railmbs import Body, Link, LinearLaw, Model, RunSettings, simulate
-from railmbs.compiled import SOURCE_OPS, _Src, cache_folder, compiled
+from railmbs.compiled import (IR_DECLARATIONS, IR_OPS, _Function, compile_ir, compiled,
+                              function_ir)
 from railmbs.equations import Equations
 from railmbs.errors import ModelError, SimulationError
 from railmbs.integrate import (results_from_states, rk4, rk4_step_limit,
@@ -50,18 +51,36 @@ def assert_close(actual, expected):
     assert np.max(np.abs(actual - expected)) <= RTOL * scale
 
 
-# ------------------------------------------------------------- source ops
+# ---------------------------------------------------------------- IR ops
+def ir_ops_results(x: float) -> np.ndarray:
+    """Each elementary function of IR_OPS on x, compiled and run."""
+    fn = _Function()
+    v = fn.load("x", 0)
+    exprs = [IR_OPS.abs(v), IR_OPS.sqrt(IR_OPS.abs(v)), IR_OPS.tanh(v),
+             IR_OPS.minimum(v, 0.5), IR_OPS.maximum(v, -1.0), IR_OPS.step(v),
+             IR_OPS.square(v), 2.0 - v / 4.0 * 3.0 + (-v), IR_OPS.minimum(v, math.inf),
+             IR_OPS.maximum(v, -math.inf), IR_OPS.minimum(0.5, v), IR_OPS.maximum(-1.0, v)]
+    for k, e in enumerate(exprs):
+        fn.store("out", k, e)
+    ir = "\n".join(IR_DECLARATIONS + function_ir("ops", ("x", "out"), fn))
+    ops = compile_ir(ir, {"ops": ("x", "out")}).functions["ops"]
+    xa, out = np.array([x]), np.zeros(len(exprs))
+    ops(xa.ctypes.data, out.ctypes.data)
+    return out
+
+
 @pytest.mark.parametrize("x", [-2.5, -1e-3, 0.0, 0.7, 3.0])
-def test_source_ops_print_what_they_compute(x):
-    ops = SOURCE_OPS
-    v = _Src("x")
-    cases = [(ops.abs(v), abs(x)), (ops.sqrt(ops.abs(v)), math.sqrt(abs(x))),
-             (ops.tanh(v), math.tanh(x)), (ops.minimum(v, 0.5), min(x, 0.5)),
-             (ops.maximum(v, -1.0), max(x, -1.0)), (ops.step(v), 1.0 if x > 0 else 0.0),
-             (ops.square(v), x * x), (2.0 - v / 4.0 * 3.0 + (-v), 2.0 - x / 4.0 * 3.0 - x),
-             (ops.minimum(v, math.inf), x), (ops.maximum(v, -math.inf), x)]
-    for expr, expected in cases:
-        assert eval(_Src.of(expr), {"math": math, "x": x}) == expected, _Src.of(expr)
+def test_ir_ops_compute_what_numpy_computes(x):
+    # tanh: the C library's, as math.tanh (numpy's own may differ by an ulp)
+    expected = [np.abs(x), np.sqrt(np.abs(x)), math.tanh(x), np.minimum(x, 0.5),
+                np.maximum(x, -1.0), float(x > 0.0), x * x, 2.0 - x / 4.0 * 3.0 + (-x), x, x,
+                np.minimum(0.5, x), np.maximum(-1.0, x)]
+    np.testing.assert_array_equal(ir_ops_results(x), expected)
+
+
+def test_ir_ops_on_plain_numbers_compute():
+    assert IR_OPS.minimum(2.0, 3.0) == 2.0 and IR_OPS.maximum(2.0, 3.0) == 3.0
+    assert IR_OPS.step(-1.0) == 0.0 and IR_OPS.sqrt(4.0) == 2.0 and IR_OPS.abs(-2.0) == 2.0
 
 
 # ------------------------------------------------------- the equations
@@ -257,11 +276,3 @@ def test_invalid_step_beyond_stability_limit_is_refused():
                                                      output_interval=0.05))
     assert res.metadata["rk4_stability"]["dt_max_s"] == pytest.approx(
         2.0 * math.sqrt(2.0) / math.sqrt(1e3), rel=1e-6)
-
-
-def test_valid_cache_folder_from_environment(monkeypatch, tmp_path):
-    monkeypatch.setenv("RAILMBS_CACHE", str(tmp_path))
-    assert cache_folder() == tmp_path
-    monkeypatch.delenv("RAILMBS_CACHE")
-    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
-    assert cache_folder() == tmp_path / "xdg" / "railmbs"

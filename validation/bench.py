@@ -18,10 +18,12 @@ Every run is a fresh subprocess (``--worker``), so that the cases share no
 memory and the peak resident memory (``ru_maxrss`` of that process, which
 includes Exudyn's C++ allocations) belongs to that case alone. Wall time is
 the time of :func:`railmbs.simulate` (statics included), the median over the
-repeats, each measured after a first run over one output interval in the same
-process; that first run's time is reported apart ("first run in a process":
-numba loading the compiled equations from its cache, ~1 s, paid once per
-process, not per run of a sweep). Agreement is the relative RMS of the dynamic part of every body
+repeats, each measured after a first run of another vehicle (the wheelset
+rig) over one output interval in the same process; that first run's time is
+reported apart ("first run in a process": numba loading the compiled RK4 loop
+from its cache and LLVM's set-up, ~1 s, paid once per process, not per run of
+a sweep). The timed run builds its model from the file and compiles it (the
+equations engine: LLVM, ~0.5 s for the loaded gondola). Agreement is the relative RMS of the dynamic part of every body
 coordinate against case (a) (:func:`railmbs.crosscheck.compare`).
 
 Step sizes: Exudyn generalized-alpha dt = 1e-3 s (``--dt``), checked against
@@ -58,6 +60,8 @@ if str(ROOT) not in sys.path:
 
 VEHICLE = ROOT / "vehicles" / "gondola_loaded.yaml"
 TRACK = ROOT / "vehicles" / "tracks" / "ore_b176_low_1520.yaml"
+WARM_UP_VEHICLE = ROOT / "vehicles" / "wheelset_rig.yaml"
+"""Run over one output interval before the timed run, in the same process."""
 SPEED = 20.0
 """m/s"""
 CAR_LENGTH = 13.92
@@ -199,11 +203,13 @@ def worker(spec: dict) -> dict:
                           for k, v in rows]
     else:
         if spec.get("warm_up"):
-            # one output interval first: what a process pays once (numba loading the
-            # compiled equations from its cache, Exudyn's first system), reported apart
+            # one output interval of another vehicle first: what a process pays once
+            # (numba loading the RK4 loop from its cache, LLVM's and Exudyn's set-up),
+            # reported apart; the timed run still builds and compiles its own model
             from dataclasses import replace
             t0 = time.perf_counter()
-            simulate(model, replace(settings, duration=spec["output_interval"]), track)
+            simulate(railmbs.load(WARM_UP_VEHICLE),
+                     replace(settings, duration=spec["output_interval"]), track)
             out["first_run_s"] = time.perf_counter() - t0
         t0 = time.perf_counter()
         res = simulate(model, settings, track)
@@ -482,8 +488,9 @@ def main(argv: list[str] | None = None) -> int:
     print(f"machine: {report['machine']}")
     print(f"steps: Exudyn generalized-alpha dt = {args.dt:g} s (cases a, b, d); RK4 dt = "
           f"{rk4_dt:g} s (case c); wall = simulate() incl. statics, median of the repeats, "
-          "each in a fresh process after a first run over one output interval (its time: "
-          "'first run in a process', the one-off loading of compiled code); "
+          "each in a fresh process after a first run of another vehicle over one output "
+          "interval (its time: 'first run in a process', the one-off loading of compiled "
+          "code; the timed run compiles its own model); "
           "memory = peak RSS of that process")
     print()
     hdr = ("| case | dt (s) | runs | wall (s) | first run in a process (s) | setup (s) | "
