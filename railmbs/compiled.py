@@ -41,7 +41,7 @@ from typing import Any, Callable
 import numpy as np
 
 from railmbs.equations import Equations, creepages
-from railmbs.errors import SimulationError
+from railmbs.errors import ModelError, SimulationError
 from railmbs.laws import CarterCreepLaw, DryFrictionLaw
 
 CHUNK_STEPS = 4096
@@ -192,6 +192,36 @@ class IrOps:
 IR_OPS = IrOps()
 
 
+# ------------------------------------------------------------ code generator
+
+CHUNK_INSTRUCTIONS = 400
+"""The equations are cut into functions of about this many instructions, called in
+turn: LLVM's code generation grows faster than linearly with the length of one
+function (one function: 0.15 s for a gondola, 4.1 s for a train of 8)."""
+
+ARGUMENTS = ("q", "qd", "u", "ud", "sw", "gen", "delta", "rate", "force")
+"""Arguments of the compiled function, addresses of doubles: q, qd (free
+coordinates and rates), u, ud (track inputs of ``eq.excited_channels``), sw
+(friction on, creep on, V); it stores the generalized forces (weight included)
+in gen and every channel's Δ (creepage for creep channels), Δ' and S in delta,
+rate, force."""
+
+
+class _Chunk(_Function):
+    """One function of the chunked equations; values read from the arguments are
+    loaded once per chunk."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.loaded: dict[tuple[str, int], _Value] = {}
+
+    def get(self, array: str, index: int) -> _Value:
+        key = (array, index)
+        if key not in self.loaded:
+            self.loaded[key] = self.load(array, index)
+        return self.loaded[key]
+
+
 def _add(a: Any, b: Any) -> Any:
     """a + b, leaving out a plain zero."""
     if isinstance(a, float) and a == 0.0:
@@ -199,133 +229,145 @@ def _add(a: Any, b: Any) -> Any:
     return a + b
 
 
-# ------------------------------------------------------------ code generator
-
-def _equations_body(eq: Equations, fn: _Function) -> None:
-    """Emit the equations of ``eq`` into ``fn``.
-
-    Arguments (pointers to doubles): q, qd (free coordinates and rates), u, ud
-    (track inputs of ``eq.excited_channels``), sw (friction on, creep on, V);
-    it stores the generalized forces (weight included) in gen and every
-    channel's Δ (creepage for creep channels), Δ' and S in delta, rate, force.
-    """
+def _chunks(eq: Equations) -> list[_Chunk]:
+    """The equations of ``eq`` as a sequence of functions over :data:`ARGUMENTS`:
+    first the channels (Δ, Δ', S: the independent laws, then the dry friction
+    taking its normal force from another channel, then creep taking its wheel
+    load), then the generalized forces (eq. 5)."""
     nb, n = eq.n_bodies, eq.n_dof
     qmap = -np.ones((nb + 1, 6), dtype=int)           # ground row last: never free
     qmap[:nb][eq.free_mask] = np.arange(n)
-    q = [fn.load("q", i) for i in range(n)]
-    qd = [fn.load("qd", i) for i in range(n)]
-    u = [fn.load("u", k) for k in range(eq.excitation.size)]
-    ud = [fn.load("ud", k) for k in range(eq.excitation.size)]
-    friction_on, creep_on, speed = (fn.load("sw", k) for k in range(3))
+    chunks: list[_Chunk] = [_Chunk()]
 
-    def coordinate(values: list, body: int, k: int) -> Any:
+    def chunk() -> _Chunk:
+        if chunks[-1].count > CHUNK_INSTRUCTIONS:
+            chunks.append(_Chunk())
+        return chunks[-1]
+
+    def coordinate(fn: _Chunk, array: str, body: int, k: int) -> Any:
         i = qmap[body, k]
-        return None if i < 0 else values[int(i)]
-
-    def deformation(values: list, c: int) -> Any:
-        """D2 − D1 of channel c from its eq. 4 rows."""
-        total: Any = 0.0
-        for sign, rows, ends in ((1.0, eq.rows2, eq.end2), (-1.0, eq.rows1, eq.end1)):
-            for k in range(6):
-                g = float(rows[c, k])
-                v = coordinate(values, int(ends[c]), k)
-                if g != 0.0 and v is not None:
-                    total = _add(total, v * (sign * g) if sign * g != 1.0 else v)
-        return total
+        return None if i < 0 else fn.get(array, int(i))
 
     excited = {int(c): k for k, c in enumerate(eq.excited_channels)}
-    delta, rate, force = {}, {}, {}
-    for c in range(eq.n_channels):
-        delta[c], rate[c] = deformation(q, c), deformation(qd, c)
-        if c in excited:
-            delta[c] = delta[c] - u[excited[c]]
-            rate[c] = rate[c] - ud[excited[c]]
+
+    def deformation(fn: _Chunk, c: int) -> tuple[Any, Any]:
+        """Δ = D2 − D1 and Δ' of channel c from its eq. 4 rows, track input subtracted."""
+        out = []
+        for array, inputs in (("q", "u"), ("qd", "ud")):
+            total: Any = 0.0
+            for sign, rows, ends in ((1.0, eq.rows2, eq.end2), (-1.0, eq.rows1, eq.end1)):
+                for k in range(6):
+                    g = float(rows[c, k])
+                    v = coordinate(fn, array, int(ends[c]), k)
+                    if g != 0.0 and v is not None:
+                        total = _add(total, v * (sign * g) if sign * g != 1.0 else v)
+            if c in excited:
+                total = total - fn.get(inputs, excited[c])
+            out.append(total)
+        return out[0], out[1]
 
     def params(group: Any, j: int) -> dict[str, float]:
         return {name: float(v[j]) for name, v in group.params.items()}
 
+    def store(fn: _Chunk, c: int, d: Any, r: Any, f: Any) -> None:
+        fn.store("delta", c, d)
+        fn.store("rate", c, r)
+        fn.store("force", c, f)
+
     for g in eq.groups:
         for j, c in enumerate(g.channels):
-            force[int(c)] = g.cls._evaluate(params(g, j), delta[c], rate[c], IR_OPS)
+            fn = chunk()
+            d, r = deformation(fn, int(c))
+            try:
+                f = g.cls._evaluate(params(g, j), d, r, IR_OPS)
+            except (TypeError, AttributeError) as exc:
+                raise ModelError(
+                    f"law {g.cls.__name__} of link channel {eq.channels[int(c)]!r} cannot be "
+                    f"compiled: its _evaluate must use arithmetic and the ops namespace "
+                    f"(abs, sqrt, tanh, minimum, maximum, step, square) only ({exc})") from None
+            store(fn, int(c), d, r, f)
     if eq.friction is not None:
         g = eq.friction
         for j, c in enumerate(g.channels):
+            fn = chunk()
+            d, r = deformation(fn, int(c))
             if eq.friction_has_source[j]:
                 normal = float(eq.friction_share[j]) * IR_OPS.maximum(
-                    force[int(eq.friction_source[j])], 0.0)
+                    fn.get("force", int(eq.friction_source[j])), 0.0)
             else:
                 normal = float(eq.friction_const[j])
-            force[int(c)] = DryFrictionLaw._evaluate(params(g, j), delta[c], rate[c], IR_OPS,
-                                                     normal * friction_on)
+            f = DryFrictionLaw._evaluate(params(g, j), d, r, IR_OPS, normal * fn.get("sw", 0))
+            store(fn, int(c), d, r, f)
     if eq.creep is not None:
         g = eq.creep
         for j, (cx, cy) in enumerate(g.channels):
+            fn = chunk()
             p = params(g, j)
-            yaw = coordinate(q, int(eq.creep_wheel[j]), 5)
-            ex, ey = creepages(p, float(eq.creep_side[j]), delta[cy], rate[cx], rate[cy],
-                               0.0 if yaw is None else yaw, speed)
-            load = IR_OPS.maximum(force[int(eq.creep_load[j])], 0.0)
+            _, rx = deformation(fn, int(cx))
+            dy, ry = deformation(fn, int(cy))
+            yaw = coordinate(fn, "q", int(eq.creep_wheel[j]), 5)
+            ex, ey = creepages(p, float(eq.creep_side[j]), dy, rx, ry,
+                               0.0 if yaw is None else yaw, fn.get("sw", 2))
+            load = IR_OPS.maximum(fn.get("force", int(eq.creep_load[j])), 0.0)
             sx, sy = CarterCreepLaw._evaluate(p, ex, ey, IR_OPS, load)
-            force[int(cx)], force[int(cy)] = sx * creep_on, sy * creep_on
-            delta[int(cx)], delta[int(cy)] = ex, ey
+            on = fn.get("sw", 1)
+            store(fn, int(cx), ex, rx, sx * on)
+            store(fn, int(cy), ey, ry, sy * on)
 
-    # forces and moments: +S on object 1, −S on object 2 (eq. 5)
-    weight = eq.weight[eq.free_mask]
-    gen: list[Any] = [float(w) for w in weight]
+    # forces and moments by coordinate: +S on object 1, −S on object 2 (eq. 5)
+    terms: list[list[tuple[int, float, int, Any]]] = [[] for _ in range(n)]
     cross = {0: ((4, 1.0, 2), (5, -1.0, 1)), 1: ((3, -1.0, 2), (5, 1.0, 0)),
              2: ((3, 1.0, 1), (4, -1.0, 0))}     # r × e_a: (moment axis, sign, r component)
     for c in range(eq.n_channels):
-        s = force[c]
         for sign, ends, arms in ((1.0, eq.end1, eq.arms1), (-1.0, eq.end2, eq.arms2)):
             b = int(ends[c])
             if b == nb:
                 continue
-            f = s if sign > 0 else -s
-            parts: list[tuple[int, Any]] = []
             if eq.force_dir[c].any():
                 a = int(eq.force_dir[c].argmax())
-                parts.append((a, f))
-                lx, ly, lz = (float(x) for x in arms[c])
-                th, ph, ps = (coordinate(q, b, k) for k in (3, 4, 5))
-
-                def arm(const: float, terms: list[tuple[float, Any]]) -> Any:
-                    r: Any = const
-                    for k_, v in terms:
-                        if k_ != 0.0 and v is not None:
-                            r = _add(r, v * k_)
-                    return r
-
-                # r = L + ω×L
-                r = (arm(lx, [(lz, ph), (-ly, ps)]), arm(ly, [(lx, ps), (-lz, th)]),
-                     arm(lz, [(ly, th), (-lx, ph)]))
+                if qmap[b, a] >= 0:
+                    terms[qmap[b, a]].append((c, sign, b, None))
                 for axis, m_sign, comp in cross[a]:
-                    if isinstance(r[comp], float) and r[comp] == 0.0:
-                        continue
-                    moment = r[comp] * f
-                    parts.append((axis, moment if m_sign > 0 else -moment))
+                    if qmap[b, axis] >= 0:
+                        terms[qmap[b, axis]].append((c, sign * m_sign, b, (comp, arms[c])))
             else:
-                parts.append((3 + int(eq.moment_dir[c].argmax()), f))
-            for k, v in parts:
-                i = qmap[b, k]
-                if i >= 0:
-                    gen[int(i)] = _add(gen[int(i)], v)
+                k = 3 + int(eq.moment_dir[c].argmax())
+                if qmap[b, k] >= 0:
+                    terms[qmap[b, k]].append((c, sign, b, None))
+    weight = eq.weight[eq.free_mask]
     for i in range(n):
-        fn.store("gen", i, gen[i])
-    for c in range(eq.n_channels):
-        fn.store("delta", c, delta[c])
-        fn.store("rate", c, rate[c])
-        fn.store("force", c, force[c])
+        fn = chunk()
+        total: Any = float(weight[i])
+        for c, sign, b, moment in terms[i]:
+            s = fn.get("force", c)
+            if moment is None:
+                v = s if sign > 0 else -s
+            else:
+                comp, arm = moment
+                lx, ly, lz = (float(x) for x in arm)
+                th, ph, ps = (coordinate(fn, "q", b, k) for k in (3, 4, 5))
+                # the component of r = L + ω×L
+                const, pairs = ((lx, [(lz, ph), (-ly, ps)]), (ly, [(lx, ps), (-lz, th)]),
+                                (lz, [(ly, th), (-lx, ph)]))[comp]
+                r: Any = const
+                for k_, v_ in pairs:
+                    if k_ != 0.0 and v_ is not None:
+                        r = _add(r, v_ * k_)
+                if isinstance(r, float) and r == 0.0:
+                    continue
+                v = (r * s) if sign > 0 else -(r * s)
+            total = _add(total, v)
+        fn.store("gen", i, total)
+    return chunks
 
 
-_SIGNATURES = {"equations": ("q", "qd", "u", "ud", "sw", "gen", "delta", "rate", "force")}
-
-
-def function_ir(name: str, args: tuple[str, ...], fn: _Function) -> list[str]:
+def function_ir(name: str, args: tuple[str, ...], fn: _Function,
+                attributes: str = "") -> list[str]:
     """The text of one function whose arguments are addresses of doubles."""
     head = [f"  %{a} = inttoptr i64 %{a}.address to ptr" for a in args]
     params = ", ".join(f"i64 %{a}.address" for a in args)
-    return [f"define void @{name}({params}) {{", "entry:"] + head + fn.lines + ["  ret void",
-                                                                                 "}", ""]
+    return ([f"define {attributes}void @{name}({params}) {{", "entry:"] + head + fn.lines
+            + ["  ret void", "}", ""])
 
 
 IR_DECLARATIONS = ["declare double @llvm.fabs.f64(double)",
@@ -333,15 +375,20 @@ IR_DECLARATIONS = ["declare double @llvm.fabs.f64(double)",
                    "declare double @tanh(double)", ""]
 """The functions :data:`IR_OPS` calls."""
 
+_SIGNATURES = {"equations": ARGUMENTS}
+
 
 def module_ir(eq: Equations) -> str:
-    """LLVM IR of the function ``equations`` of a model (see :func:`_equations_body`);
-    every argument is an address (i64)."""
+    """LLVM IR of the function ``equations`` of a model (see :data:`ARGUMENTS`),
+    which calls the chunks of :func:`_chunks` in turn."""
     text = ["; railmbs compiled equations of model " + repr(eq.model.name)] + IR_DECLARATIONS
-    for name, args in _SIGNATURES.items():
-        fn = _Function()
-        _equations_body(eq, fn)
-        text += function_ir(name, args, fn)
+    chunks = _chunks(eq)
+    for k, fn in enumerate(chunks):
+        text += function_ir(f"part{k}", ARGUMENTS, fn, "internal ")
+    args = ", ".join(f"i64 %{a}" for a in ARGUMENTS)
+    text += [f"define void @equations({args}) {{", "entry:"]
+    text += [f"  call void @part{k}({args}) #0" for k in range(len(chunks))]
+    text += ["  ret void", "}", "", "attributes #0 = { noinline }", ""]
     return "\n".join(text)
 
 

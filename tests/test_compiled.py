@@ -141,6 +141,28 @@ def test_valid_user_law_compiled():
         assert_close(compiled(eq).accelerations(t, q, qd), eq.accelerations(t, q, qd))
 
 
+@dataclass(frozen=True)
+class BranchingLaw(ForceLaw):
+    """A user law that branches in Python on Δ: it cannot be compiled."""
+
+    k: float
+    kind: ClassVar[str] = "branching_test"
+    parameters: ClassVar[tuple[str, ...]] = ("k",)
+
+    @staticmethod
+    def _evaluate(p, delta, rate, ops):
+        return p["k"] * delta if delta > 0 else 0.0
+
+
+def test_invalid_user_law_that_branches_is_a_clear_error():
+    m = Model("branching")
+    m.add_body(Body("mass", "generic", 50.0, free=["z"]))
+    m.add_link(Link("spring", "ground", "mass", "z", BranchingLaw(1e6)))
+    with pytest.raises(ModelError, match=r"BranchingLaw of link channel 'spring' cannot be "
+                                         r"compiled.*ops namespace"):
+        compiled(Equations(m))
+
+
 # ----------------------------------------------------------------- RK4
 def test_valid_rk4_compiled_matches_numpy_rk4():
     """0.05 s of the loaded gondola from statics over ORE B176 at its stable step:
