@@ -534,29 +534,34 @@ class CompiledEquations:
         self.ir = module_ir(eq)
         self._compiled = compile_ir(self.ir, _SIGNATURES)
         self._function = self._compiled.functions["equations"]
-        nc = eq.n_channels
-        self._work = np.empty(eq.n_dof + 3 * nc)           # gen, delta, rate, force
+        n, nc = eq.n_dof, eq.n_channels
+        # buffers of the single-state calls (their addresses taken once): the state,
+        # one element at least of track inputs (an empty array may have no address),
+        # and gen, delta, rate, force
+        self._state = np.zeros(2 * n)
+        self._u = np.zeros((2, eq.excitation.size + 1))
+        self._work = np.empty(n + 3 * nc)
         self.switches = np.array([1.0, 1.0, float(eq.speed)])
-        self._last_inputs: tuple[float, np.ndarray, np.ndarray] | None = None
-
-    def _inputs(self, t: float) -> tuple[np.ndarray, np.ndarray]:
-        """Track inputs at t, kept for the next call at the same t (statics and the
-        stability limit evaluate hundreds of states at t = 0)."""
-        if self._last_inputs is None or self._last_inputs[0] != t:
-            u, ud = self.eq.excitation(t)
-            # one element at least: the address of an empty array may be 0
-            self._last_inputs = (t, np.ascontiguousarray(np.append(u, 0.0)),
-                                 np.ascontiguousarray(np.append(ud, 0.0)))
-        return self._last_inputs[1], self._last_inputs[2]
+        self._switch_sets = {(f, c): np.array([float(f), float(c), float(eq.speed)])
+                             for f in (False, True) for c in (False, True)}
+        s, u, w = self._state.ctypes.data, self._u.ctypes.data, self._work.ctypes.data
+        self._addresses = (s, s + 8 * n, u, u + 8 * self._u.shape[1], w, w + 8 * n,
+                           w + 8 * (n + nc), w + 8 * (n + 2 * nc))
+        self._input_time: float | None = None
 
     def _call(self, t: float, q: np.ndarray, qd: np.ndarray, sw: np.ndarray) -> np.ndarray:
-        """The model's function at one state; returns gen (a view of the work array)."""
-        u, ud = self._inputs(t)
-        q = np.ascontiguousarray(q, dtype=float)
-        qd = np.ascontiguousarray(qd, dtype=float)
-        n, nc, a = self.eq.n_dof, self.eq.n_channels, self._work.ctypes.data
-        self._function(q.ctypes.data, qd.ctypes.data, u.ctypes.data, ud.ctypes.data,
-                       sw.ctypes.data, a, a + 8 * n, a + 8 * (n + nc), a + 8 * (n + 2 * nc))
+        """The model's function at one state; returns gen (a view of the work array).
+        Track inputs are evaluated again only for a new t (statics and the stability
+        limit evaluate hundreds of states at t = 0, Exudyn's Newton iterations at one)."""
+        n = self.eq.n_dof
+        if t != self._input_time:
+            u, ud = self.eq.excitation(t)
+            self._u[0, :-1], self._u[1, :-1] = u, ud
+            self._input_time = t
+        self._state[:n] = q
+        self._state[n:] = qd
+        s, sd, u, ud, gen, delta, rate, force = self._addresses
+        self._function(s, sd, u, ud, sw.ctypes.data, gen, delta, rate, force)
         return self._work[:n]
 
     def accelerations(self, t: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
@@ -567,8 +572,7 @@ class CompiledEquations:
                            friction: bool = True, creep: bool = True) -> np.ndarray:
         """Generalized forces (N, N·m) on the free coordinates, weight included, as
         :meth:`Equations.generalized_forces`."""
-        sw = np.array([float(friction), float(creep), float(self.eq.speed)])
-        return self._call(t, q, qd, sw).copy()
+        return self._call(t, q, qd, self._switch_sets[bool(friction), bool(creep)]).copy()
 
     def outputs(self, times: np.ndarray, q: np.ndarray, qd: np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
