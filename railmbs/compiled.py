@@ -3,12 +3,13 @@
 :class:`railmbs.equations.Equations` evaluates the paper's equations with
 vectorised numpy; for one state of a vehicle (some 70 coordinates, 100
 links) that is mostly Python overhead on small arrays, about 0.5 ms per
-evaluation. Here the equations of one model are written out as a single
-straight-line function — every deformation (eq. 4), every force law, every
-force and moment on every object with the arm r = L + ω×L (eq. 5) and the
-division by the mass (eq. 6) — in LLVM's intermediate language, and compiled
-by LLVM through llvmlite (the binding numba is built on): about 0.2 s per
-function for the loaded gondola, then about 1 µs per evaluation.
+evaluation. Here the equations of one model are written out as straight-line
+code — every deformation (eq. 4), every force law, the generalized force of
+every coordinate with the arm r = L + ω×L (eq. 5) — in LLVM's intermediate
+language, cut into functions of a few hundred instructions, and compiled by
+LLVM through llvmlite (the binding numba is built on): 0.2 s for the loaded
+gondola, 1.5 s for a train of 8, then about 1 µs per evaluation of the gondola.
+q'' = force / mass (eq. 6) is taken by the caller.
 
 Nothing is derived twice:
 
@@ -21,7 +22,7 @@ Nothing is derived twice:
 
 The speed V and the statics switches (friction, creep on or off) are inputs,
 so one compiled model serves a speed sweep and its own statics. The
-fixed-step RK4 (:func:`rk4_steps`, compiled by numba and cached on disk) calls
+fixed-step RK4 (:func:`_rk4_steps`, compiled by numba and cached on disk) calls
 the function from compiled code, with the track inputs of every stage
 tabulated by numpy beforehand, a chunk of steps at a time. The arithmetic is
 that of the numpy equations, IEEE double without reassociation; only the
