@@ -427,13 +427,21 @@ class _Compiled:
 
 _COMPILED: dict[str, _Compiled] = {}
 
+KEEP_COMPILED = 16
+"""Compiled models kept for reuse in a process (a sweep over speeds or runs of the
+same file compiles once); older ones are dropped unless still in use."""
+
 
 def compile_ir(ir: str, signatures: dict[str, tuple[str, ...]]) -> _Compiled:
-    """Compile LLVM IR (kept for the process, by its text) whose functions take
-    the addresses named in ``signatures``; ``.functions`` holds ctypes callables."""
+    """Compile LLVM IR (kept for reuse, by its text) whose functions take the
+    addresses named in ``signatures``; ``.functions`` holds ctypes callables."""
     key = hashlib.sha256(ir.encode()).hexdigest()
-    if key not in _COMPILED:
+    if key in _COMPILED:
+        _COMPILED[key] = _COMPILED.pop(key)          # most recently used last
+    else:
         _COMPILED[key] = _Compiled(ir, signatures)
+        while len(_COMPILED) > KEEP_COMPILED:
+            _COMPILED.pop(next(iter(_COMPILED)))
     return _COMPILED[key]
 
 
