@@ -7,7 +7,7 @@ evaluation. Here the equations of one model are written out as straight-line
 code — every deformation (eq. 4), every force law, the generalized force of
 every coordinate with the arm r = L + ω×L (eq. 5) — in LLVM's intermediate
 language, cut into functions of a few hundred instructions, and compiled by
-LLVM through llvmlite (the binding numba is built on): 0.2 s for the loaded
+LLVM through llvmlite (the binding of the numba project): 0.2 s for the loaded
 gondola, 1.5 s for a train of 8, then about 1 µs per evaluation of the gondola.
 q'' = force / mass (eq. 6) is taken by the caller.
 
@@ -22,9 +22,9 @@ Nothing is derived twice:
 
 The speed V and the statics switches (friction, creep on or off) are inputs,
 so one compiled model serves a speed sweep and its own statics. The
-fixed-step RK4 (:func:`_rk4_steps`, compiled by numba and cached on disk) calls
-the function from compiled code, with the track inputs of every stage
-tabulated by numpy beforehand, a chunk of steps at a time. The arithmetic is
+fixed-step RK4 (:func:`_rk4_ir`) and the evaluation of a run's output rows
+(:func:`_rows_ir`) are loops in the same module, with the track inputs of every
+stage tabulated by numpy beforehand, a chunk of steps at a time. The arithmetic is
 that of the numpy equations, IEEE double without reassociation; only the
 order of summing the forces on a body differs (agreement ~1e-16 relative,
 tested).
@@ -376,7 +376,15 @@ IR_DECLARATIONS = ["declare double @llvm.fabs.f64(double)",
                    "declare double @tanh(double)", ""]
 """The functions :data:`IR_OPS` calls."""
 
-_SIGNATURES = {"equations": ARGUMENTS}
+_U64, _I64, _F64 = ctypes.c_uint64, ctypes.c_int64, ctypes.c_double
+_SIGNATURES = {
+    "equations": ctypes.CFUNCTYPE(None, *[_U64] * len(ARGUMENTS)),
+    "rk4": ctypes.CFUNCTYPE(_I64, _U64, _F64, _I64, _I64, _U64, _U64, _I64, _U64, _F64,
+                            _U64, _U64, _U64, _U64, _U64),
+    "rows": ctypes.CFUNCTYPE(None, _I64, _U64, _U64, _U64, _U64, _I64, _U64, _U64, _U64, _U64,
+                             _U64),
+}
+"""The compiled functions and their C signatures (addresses as 64-bit integers)."""
 
 
 def module_ir(eq: Equations) -> str:
@@ -390,6 +398,7 @@ def module_ir(eq: Equations) -> str:
     text += [f"define void @equations({args}) {{", "entry:"]
     text += [f"  call void @part{k}({args}) #0" for k in range(len(chunks))]
     text += ["  ret void", "}", "", "attributes #0 = { noinline }", ""]
+    text += _rk4_ir(eq.n_dof, eq.n_channels) + _rows_ir(eq.n_dof, eq.n_channels)
     return "\n".join(text)
 
 
@@ -398,7 +407,7 @@ def module_ir(eq: Equations) -> str:
 class _Compiled:
     """An LLVM module compiled to machine code (kept alive with its engine)."""
 
-    def __init__(self, ir: str, signatures: dict[str, tuple[str, ...]]) -> None:
+    def __init__(self, ir: str, signatures: dict[str, Any]) -> None:
         try:
             import llvmlite.binding as llvm
         except ImportError:  # pragma: no cover - llvmlite is a dependency
@@ -420,8 +429,9 @@ class _Compiled:
         self.engine = llvm.create_mcjit_compiler(module, machine)
         self.engine.finalize_object()
         self.functions = {}
-        for name, args in signatures.items():
-            kind = ctypes.CFUNCTYPE(None, *([ctypes.c_uint64] * len(args)))
+        for name, kind in signatures.items():
+            if isinstance(kind, tuple):               # argument names: all addresses
+                kind = ctypes.CFUNCTYPE(None, *([ctypes.c_uint64] * len(kind)))
             self.functions[name] = kind(self.engine.get_function_address(name))
 
 
@@ -432,9 +442,10 @@ KEEP_COMPILED = 16
 same file compiles once); older ones are dropped unless still in use."""
 
 
-def compile_ir(ir: str, signatures: dict[str, tuple[str, ...]]) -> _Compiled:
-    """Compile LLVM IR (kept for reuse, by its text) whose functions take the
-    addresses named in ``signatures``; ``.functions`` holds ctypes callables."""
+def compile_ir(ir: str, signatures: dict[str, Any]) -> _Compiled:
+    """Compile LLVM IR (kept for reuse, by its text); ``signatures`` gives each
+    function's ctypes prototype, or the names of its arguments if they are all
+    addresses; ``.functions`` holds the ctypes callables."""
     key = hashlib.sha256(ir.encode()).hexdigest()
     if key in _COMPILED:
         _COMPILED[key] = _COMPILED.pop(key)          # most recently used last
@@ -446,82 +457,190 @@ def compile_ir(ir: str, signatures: dict[str, tuple[str, ...]]) -> _Compiled:
 
 
 # ------------------------------------------------ loops around the function
-# numba compiles these once (cached on disk); they call the model's function
-# through its address, so a new model needs no new numba compilation.
 
-def _numba() -> Any:
-    try:
-        import numba
-    except ImportError:  # pragma: no cover - numba is a dependency
-        raise SimulationError("the compiled equations need numba (pip install numba), "
-                              "one of railmbs' dependencies") from None
-    return numba
+class _Loops:
+    """LLVM IR text with counted loops (counters in stack slots, which LLVM's
+    passes turn into registers); each loop body is straight-line code."""
+
+    def __init__(self) -> None:
+        self.lines: list[str] = []
+        self.slots: list[str] = []      # stack slots: in the entry block, allocated once
+        self.count = 0
+
+    def name(self, stem: str) -> str:
+        self.count += 1
+        return f"{stem}{self.count}"
+
+    def emit(self, *lines: str) -> None:
+        self.lines += [f"  {x}" for x in lines]
+
+    def label(self, name: str) -> None:
+        self.lines.append(f"{name}:")
+
+    def counted(self, count: str, body: Callable[[str], None]) -> None:
+        """for j in range(count): body(j) — ``count`` an i64 value or constant."""
+        j = self.name("j")
+        head, inner, end = self.name("head"), self.name("body"), self.name("end")
+        self.slots.append(f"  %{j}.slot = alloca i64")
+        self.emit(f"store i64 0, ptr %{j}.slot", f"br label %{head}")
+        self.label(head)
+        self.emit(f"%{j} = load i64, ptr %{j}.slot", f"%{j}.go = icmp slt i64 %{j}, {count}",
+                  f"br i1 %{j}.go, label %{inner}, label %{end}")
+        self.label(inner)
+        body(f"%{j}")
+        self.emit(f"%{j}.next = add i64 %{j}, 1", f"store i64 %{j}.next, ptr %{j}.slot",
+                  f"br label %{head}")
+        self.label(end)
+
+    def element(self, array: str, index: str, offset: int = 0) -> str:
+        """Address of array[index + offset] (doubles)."""
+        p = self.name("p")
+        if offset:
+            i = self.name("i")
+            self.emit(f"%{i} = add i64 {index}, {offset}")
+            index = f"%{i}"
+        self.emit(f"%{p} = getelementptr inbounds double, ptr {array}, i64 {index}")
+        return f"%{p}"
+
+    def get(self, array: str, index: str, offset: int = 0) -> str:
+        v = self.name("x")
+        self.emit(f"%{v} = load double, ptr {self.element(array, index, offset)}")
+        return f"%{v}"
+
+    def put(self, array: str, index: str, value: str, offset: int = 0) -> None:
+        self.emit(f"store double {value}, ptr {self.element(array, index, offset)}")
+
+    def address(self, base: str, offset_bytes: str) -> str:
+        a = self.name("a")
+        self.emit(f"%{a} = add i64 {base}, {offset_bytes}")
+        return f"%{a}"
 
 
-def _rk4_steps(fn, y, dt, n_steps, every, u, ud, states, limit, sw, mass, work):
-    """RK4 over n_steps from y (changed in place) with the stage inputs u, ud
-    (n_steps, 3, n_excited + 1); q'' = gen / mass from the model's function
-    ``fn``, which writes gen and the channels into ``work``. Every ``every``
-    steps the state is the next row of ``states``. Returns the rows written, or
-    −(row + 1) if that row's state is not finite or has a coordinate beyond
-    ``limit`` (m, rad)."""
-    n = y.size // 2
-    nc = (work.size - n) // 3
-    k = np.empty((4, 2 * n))
-    tmp = np.empty(2 * n)
-    h = 0.5 * dt
-    w = dt / 6.0
-    per_stage = 8 * u.shape[2]
-    pw = work.ctypes.data
-    rows = 0
-    for i in range(n_steps):
-        pu = u.ctypes.data + 3 * i * per_stage
-        pud = ud.ctypes.data + 3 * i * per_stage
+def _rk4_ir(n: int, nc: int) -> list[str]:
+    """``rk4``: fixed-step RK4 of the model's ``equations``, as
+    :func:`railmbs.integrate.rk4` does it (q'' = gen / mass; the same operations
+    in the same order), over n_steps from y (changed in place), the stage
+    inputs u, ud (n_steps, 3, n_u) at t, t + dt/2, t + dt; every ``every``
+    steps the state goes to the next row of ``states``. Returns the rows
+    written, or −(row + 1) if that row's state is not finite or has a
+    coordinate beyond ``limit`` (m, rad). ``work`` holds gen, delta, rate,
+    force; ``k`` 4 × 2n doubles; ``tmp`` 2n."""
+    L = _Loops()
+    two_n = 2 * n
+    L.emit("%y = inttoptr i64 %y.a to ptr", "%states = inttoptr i64 %states.a to ptr",
+           "%work = inttoptr i64 %work.a to ptr", "%k = inttoptr i64 %k.a to ptr",
+           "%tmp = inttoptr i64 %tmp.a to ptr", "%mass = inttoptr i64 %mass.a to ptr",
+           f"%h = fmul double {_constant(0.5)}, %dt", f"%w = fdiv double %dt, {_constant(6.0)}",
+           "%stage.bytes = mul i64 %n_u, 8", "store i64 0, ptr %row.slot")
+    L.slots += ["  %row.slot = alloca i64", "  %bad.slot = alloca i1"]
+    gen = "%work.a"
+    delta = L.address(gen, str(8 * n))
+    rate = L.address(gen, str(8 * (n + nc)))
+    force = L.address(gen, str(8 * (n + 2 * nc)))
+
+    def step(i: str) -> None:
+        base = L.name("b")
+        L.emit(f"%{base} = mul i64 {i}, 3")
+        stage_u = L.name("su")
+        L.emit(f"%{stage_u} = mul i64 %{base}, %stage.bytes")
+        u0, ud0 = L.address("%u.a", f"%{stage_u}"), L.address("%ud.a", f"%{stage_u}")
         for stage in range(4):
-            x = y if stage == 0 else tmp
+            x, xa = ("%y", "%y.a") if stage == 0 else ("%tmp", "%tmp.a")
             t = 0 if stage == 0 else (1 if stage < 3 else 2)
-            fn(x.ctypes.data, x.ctypes.data + 8 * n, pu + t * per_stage, pud + t * per_stage,
-               sw.ctypes.data, pw, pw + 8 * n, pw + 8 * (n + nc), pw + 8 * (n + 2 * nc))
-            for j in range(n):
-                k[stage, j] = x[n + j]
-                k[stage, n + j] = work[j] / mass[j]
+            shift = L.name("sh")
+            L.emit(f"%{shift} = mul i64 %stage.bytes, {t}")
+            us, uds = L.address(u0, f"%{shift}"), L.address(ud0, f"%{shift}")
+            xd = L.address(xa, str(8 * n))
+            L.emit(f"call void @equations(i64 {xa}, i64 {xd}, i64 {us}, i64 {uds}, "
+                   f"i64 %sw.a, i64 {gen}, i64 {delta}, i64 {rate}, i64 {force})")
+            row = stage * two_n
+
+            def copy(j: str, x=x, row=row) -> None:
+                L.put("%k", j, L.get(x, j, n), row)
+                a = L.name("acc")
+                L.emit(f"%{a} = fdiv double {L.get('%work', j)}, {L.get('%mass', j)}")
+                L.put("%k", j, f"%{a}", row + n)
+            L.counted(str(n), copy)
             if stage < 3:
-                f = dt if stage == 2 else h
-                for j in range(2 * n):
-                    tmp[j] = y[j] + f * k[stage, j]
-        for j in range(2 * n):
-            y[j] = y[j] + w * (k[0, j] + 2.0 * k[1, j] + 2.0 * k[2, j] + k[3, j])
-        if (i + 1) % every == 0:
-            bad = False
-            for j in range(2 * n):
-                if not np.isfinite(y[j]):
-                    bad = True
-            for j in range(n):
-                if abs(y[j]) > limit:
-                    bad = True
-            states[rows, :] = y
-            rows += 1
-            if bad:
-                return -rows
-    return rows
+                f = "%dt" if stage == 2 else "%h"
+
+                def advance(j: str, f=f, row=row) -> None:
+                    v = L.name("v")
+                    L.emit(f"%{v}.s = fmul double {f}, {L.get('%k', j, row)}",
+                           f"%{v} = fadd double {L.get('%y', j)}, %{v}.s")
+                    L.put("%tmp", j, f"%{v}")
+                L.counted(str(two_n), advance)
+
+        def update(j: str) -> None:
+            k1, k2, k3, k4 = (L.get("%k", j, r * two_n) for r in range(4))
+            v = L.name("v")
+            L.emit(f"%{v}.2 = fmul double {_constant(2.0)}, {k2}",
+                   f"%{v}.3 = fmul double {_constant(2.0)}, {k3}",
+                   f"%{v}.a = fadd double {k1}, %{v}.2", f"%{v}.b = fadd double %{v}.a, %{v}.3",
+                   f"%{v}.c = fadd double %{v}.b, {k4}", f"%{v}.d = fmul double %w, %{v}.c",
+                   f"%{v} = fadd double {L.get('%y', j)}, %{v}.d")
+            L.put("%y", j, f"%{v}")
+        L.counted(str(two_n), update)
+        # output every `every` steps
+        out, skip = L.name("out"), L.name("skip")
+        L.emit(f"%{out}.i = add i64 {i}, 1", f"%{out}.r = urem i64 %{out}.i, %every",
+               f"%{out}.c = icmp eq i64 %{out}.r, 0",
+               f"br i1 %{out}.c, label %{out}, label %{skip}")
+        L.label(out)
+        L.emit("store i1 false, ptr %bad.slot", "%row = load i64, ptr %row.slot",
+               f"%{out}.base = mul i64 %row, {two_n}")
+
+        def save(j: str) -> None:
+            v = L.get("%y", j)
+            at = L.name("at")
+            L.emit(f"%{at} = add i64 %{out}.base, {j}")
+            L.put("%states", f"%{at}", v)
+            c = L.name("c")
+            # not finite: v − v is NaN for NaN and ±inf
+            L.emit(f"%{c}.d = fsub double {v}, {v}", f"%{c}.nf = fcmp uno double %{c}.d, 0.0",
+                   f"%{c}.abs = call double @llvm.fabs.f64(double {v})",
+                   f"%{c}.q = icmp slt i64 {j}, {n}",
+                   f"%{c}.big = fcmp ogt double %{c}.abs, %limit",
+                   f"%{c}.far = and i1 %{c}.q, %{c}.big", f"%{c}.e = or i1 %{c}.nf, %{c}.far",
+                   f"%{c}.old = load i1, ptr %bad.slot", f"%{c}.new = or i1 %{c}.old, %{c}.e",
+                   f"store i1 %{c}.new, ptr %bad.slot")
+        L.counted(str(two_n), save)
+        L.emit("%row.next = add i64 %row, 1", "store i64 %row.next, ptr %row.slot",
+               "%bad = load i1, ptr %bad.slot", f"br i1 %bad, label %{out}.fail, label %{skip}")
+        L.label(f"{out}.fail")
+        L.emit("%failed = sub i64 0, %row.next", "ret i64 %failed")
+        L.label(skip)
+
+    L.counted("%n_steps", step)
+    L.emit("%rows = load i64, ptr %row.slot", "ret i64 %rows")
+    params = ("i64 %y.a, double %dt, i64 %n_steps, i64 %every, i64 %u.a, i64 %ud.a, i64 %n_u, "
+              "i64 %states.a, double %limit, i64 %sw.a, i64 %mass.a, i64 %work.a, i64 %k.a, "
+              "i64 %tmp.a")
+    return [f"define i64 @rk4({params}) {{", "entry:"] + L.slots + L.lines + ["}", ""]
 
 
-def _channel_rows(ch_fn, q, qd, u, ud, sw, gen, delta, rate, force):
-    """The model's function at every row of q, qd (the results of a run)."""
-    for k in range(q.shape[0]):
-        ch_fn(q[k].ctypes.data, qd[k].ctypes.data, u[k].ctypes.data, ud[k].ctypes.data,
-              sw.ctypes.data, gen[k].ctypes.data, delta[k].ctypes.data, rate[k].ctypes.data,
-              force[k].ctypes.data)
+def _rows_ir(n: int, nc: int) -> list[str]:
+    """``rows``: the model's ``equations`` at every row of q, qd (nt rows), track
+    inputs u, ud (n_u per row); gen, delta, rate, force get a row each."""
+    L = _Loops()
 
+    def row(k: str) -> None:
+        def at(base: str, width: int | str) -> str:
+            off = L.name("o")
+            L.emit(f"%{off} = mul i64 {k}, {width}")
+            return L.address(base, f"%{off}")
+        L.emit("%u.bytes = mul i64 %n_u, 8")
+        args = [at("%q.a", 8 * n), at("%qd.a", 8 * n), at("%u.a", "%u.bytes"),
+                at("%ud.a", "%u.bytes"), "%sw.a", at("%gen.a", 8 * n), at("%delta.a", 8 * nc),
+                at("%rate.a", 8 * nc), at("%force.a", 8 * nc)]
+        L.emit("call void @equations(" + ", ".join(f"i64 {a}" for a in args) + ")")
 
-_JITTED: dict[str, Any] = {}
-
-
-def _jitted(name: str) -> Any:
-    if name not in _JITTED:
-        _JITTED[name] = _numba().njit(cache=True, error_model="numpy")(
-            {"rk4_steps": _rk4_steps, "channel_rows": _channel_rows}[name])
-    return _JITTED[name]
+    # %u.bytes is defined inside the loop body on every pass
+    L.counted("%nt", lambda k: row(k))
+    L.emit("ret void")
+    params = ("i64 %nt, i64 %q.a, i64 %qd.a, i64 %u.a, i64 %ud.a, i64 %n_u, i64 %sw.a, "
+              "i64 %gen.a, i64 %delta.a, i64 %rate.a, i64 %force.a")
+    return [f"define void @rows({params}) {{", "entry:"] + L.slots + L.lines + ["}", ""]
 
 
 class CompiledEquations:
@@ -607,9 +726,12 @@ class CompiledEquations:
                  for x in (u, ud))
         gen = np.empty((nt, self.eq.n_dof))
         delta, rate, force = (np.empty((nt, nc)) for _ in range(3))
-        _jitted("channel_rows")(self._function, np.ascontiguousarray(q, dtype=float),
-                                np.ascontiguousarray(qd, dtype=float), u, ud, self.switches,
-                                gen, delta, rate, force)
+        q = np.ascontiguousarray(q, dtype=float)
+        qd = np.ascontiguousarray(qd, dtype=float)
+        self._compiled.functions["rows"](
+            nt, q.ctypes.data, qd.ctypes.data, u.ctypes.data, ud.ctypes.data, u.shape[1],
+            self.switches.ctypes.data, gen.ctypes.data, delta.ctypes.data, rate.ctypes.data,
+            force.ctypes.data)
         return gen / self.eq.mass, delta, rate, force
 
     def stage_inputs(self, first_step: int, n_steps: int, dt: float
@@ -657,8 +779,10 @@ class CompiledEquations:
         from railmbs.integrate import check_state
 
         eq = self.eq
-        run = _jitted("rk4_steps")
+        run = self._compiled.functions["rk4"]
         y = np.array(y0, dtype=float)
+        stages = np.empty(4 * y.size)
+        tmp = np.empty(y.size)
         n_out = steps // every + 1
         states = np.zeros((n_out, y.size))
         states[0] = y
@@ -668,8 +792,10 @@ class CompiledEquations:
         while done < steps:
             n = min(chunk, steps - done)
             u, ud = self.stage_inputs(done, n, dt)
-            written = run(self._function, y, dt, n, every, u, ud, states[row:], limit,
-                          self.switches, eq.mass, self._work)
+            written = run(y.ctypes.data, dt, n, every, u.ctypes.data, ud.ctypes.data,
+                          u.shape[2], states[row:].ctypes.data, limit, self.switches.ctypes.data,
+                          eq.mass.ctypes.data, self._work.ctypes.data, stages.ctypes.data,
+                          tmp.ctypes.data)
             if written < 0:
                 t = (done + (-written) * every) * dt
                 check_state(eq, t, states[row - written - 1])

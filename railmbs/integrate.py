@@ -294,7 +294,7 @@ def rk4(eq: Equations, y0: np.ndarray, duration: float, dt: float,
         Called with the fraction done (0..1) at every output (compiled: every
         chunk of steps).
     compiled : bool
-        True: the equations compiled by LLVM, the steps by numba
+        True: the equations and the steps compiled by LLVM
         (:mod:`railmbs.compiled`, the same arithmetic); False: numpy, one
         Python call of :meth:`Equations.rhs` per stage (the reference).
 

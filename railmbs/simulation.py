@@ -56,20 +56,20 @@ class RunSettings:
     symbolic: bool = True
 
 
-INTEGRATOR = "rk4, compiled (railmbs.compiled: the equations by LLVM, the steps by numba)"
+INTEGRATOR = "rk4, compiled by LLVM (railmbs.compiled)"
 """What integrates the ``equations`` engine (recorded in the results)."""
 
 
 def versions() -> dict[str, str]:
-    """Versions of railmbs, Python, numpy, numba, llvmlite and (if installed) Exudyn."""
+    """Versions of railmbs, Python, numpy, llvmlite and (if installed) Exudyn."""
     from railmbs import __version__
     out = {"railmbs": __version__, "python": platform.python_version(),
            "numpy": np.__version__}
-    for name in ("numba", "llvmlite"):
-        try:
-            out[name] = __import__(name).__version__
-        except ImportError:  # pragma: no cover - both are dependencies
-            out[name] = "not installed"
+    try:
+        import llvmlite
+        out["llvmlite"] = llvmlite.__version__
+    except ImportError:  # pragma: no cover - llvmlite is a dependency
+        out["llvmlite"] = "not installed"
     try:
         import exudyn
         out["exudyn"] = exudyn.__version__

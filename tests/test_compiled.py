@@ -219,7 +219,7 @@ def test_valid_compiled_run_is_bit_identical_on_rerun():
     b = simulate(model, settings, load_track(TRACK))
     np.testing.assert_array_equal(a.coordinates, b.coordinates)
     assert a.metadata["integrator"].startswith("rk4, compiled")
-    assert "numba" in a.metadata["versions"]
+    assert "llvmlite" in a.metadata["versions"]
 
 
 # --------------------------------------------------- RK4 stability limit

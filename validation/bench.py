@@ -20,10 +20,10 @@ includes Exudyn's C++ allocations) belongs to that case alone. Wall time is
 the time of :func:`railmbs.simulate` (statics included), the median over the
 repeats, each measured after a first run of another vehicle (the wheelset
 rig) over one output interval in the same process; that first run's time is
-reported apart ("first run in a process": numba loading the compiled RK4 loop
-from its cache and LLVM's set-up, ~1 s, paid once per process, not per run of
-a sweep). The timed run builds its model from the file and compiles it (the
-equations engine: LLVM, ~0.5 s for the loaded gondola). Agreement is the relative RMS of the dynamic part of every body
+reported apart ("first run in a process": imports, LLVM's and Exudyn's set-up,
+~0.5 s, paid once per process, not per run of a sweep). The timed run builds
+its model from the file and compiles it (the equations engine: LLVM, ~0.25 s
+for the loaded gondola). Agreement is the relative RMS of the dynamic part of every body
 coordinate against case (a) (:func:`railmbs.crosscheck.compare`).
 
 Step sizes: Exudyn generalized-alpha dt = 1e-3 s (``--dt``), checked against
@@ -204,7 +204,7 @@ def worker(spec: dict) -> dict:
     else:
         if spec.get("warm_up"):
             # one output interval of another vehicle first: what a process pays once
-            # (numba loading the RK4 loop from its cache, LLVM's and Exudyn's set-up),
+            # (imports, LLVM's and Exudyn's set-up),
             # reported apart; the timed run still builds and compiles its own model
             from dataclasses import replace
             t0 = time.perf_counter()
