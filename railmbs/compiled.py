@@ -25,9 +25,9 @@ so one compiled model serves a speed sweep and its own statics. The
 fixed-step RK4 (:func:`_rk4_ir`) and the evaluation of a run's output rows
 (:func:`_rows_ir`) are loops in the same module, with the track inputs of every
 stage tabulated by numpy beforehand, a chunk of steps at a time. The arithmetic is
-that of the numpy equations, IEEE double without reassociation; only the
-order of summing the forces on a body differs (agreement ~1e-16 relative,
-tested).
+IEEE double without fast-math; sums over coordinates, links and arm terms run
+in another order than numpy's, and terms a plain-zero parameter makes vanish
+are left out (agreement ~1e-16 relative, tested at 1e-12).
 """
 
 from __future__ import annotations
@@ -46,12 +46,13 @@ from railmbs.errors import ModelError, SimulationError
 from railmbs.laws import CarterCreepLaw, DryFrictionLaw
 
 CHUNK_STEPS = 4096
-"""Steps integrated per call into the compiled code (the track inputs of a chunk are
-tabulated at once: 3 stage times × excited links × 2 floats per step)."""
+"""Steps integrated per call into the compiled code, rounded to a whole number of
+output intervals (the track inputs of a chunk are tabulated at once: 3 stage times ×
+(excited links + 1) × 2 floats per step)."""
 
 OPTIMISATION = 1
 """LLVM's optimisation level of the IR passes and of the code generator (no
-fast-math; the SLP vectoriser is off). Measured on the loaded gondola (IR passes
+fast-math; the SLP and loop vectorisers are off). Measured on the loaded gondola (IR passes
 + code generation; 5 s of RK4): level 1 0.10 + 0.24 s, 0.19 s; level 2 with the
 SLP vectoriser 0.60 + 0.29 s, 0.19 s; code generation at level 0 0.03 s but 0.32 s."""
 
@@ -430,7 +431,7 @@ class _Compiled:
         self.engine.finalize_object()
         self.functions = {}
         for name, kind in signatures.items():
-            if isinstance(kind, tuple):               # argument names: all addresses
+            if isinstance(kind, tuple):   # argument names, all addresses (tests, helpers)
                 kind = ctypes.CFUNCTYPE(None, *([ctypes.c_uint64] * len(kind)))
             self.functions[name] = kind(self.engine.get_function_address(name))
 
@@ -624,19 +625,19 @@ def _rows_ir(n: int, nc: int) -> list[str]:
     inputs u, ud (n_u per row); gen, delta, rate, force get a row each."""
     L = _Loops()
 
+    L.emit("%u.bytes = mul i64 %n_u, 8")
+
     def row(k: str) -> None:
         def at(base: str, width: int | str) -> str:
             off = L.name("o")
             L.emit(f"%{off} = mul i64 {k}, {width}")
             return L.address(base, f"%{off}")
-        L.emit("%u.bytes = mul i64 %n_u, 8")
         args = [at("%q.a", 8 * n), at("%qd.a", 8 * n), at("%u.a", "%u.bytes"),
                 at("%ud.a", "%u.bytes"), "%sw.a", at("%gen.a", 8 * n), at("%delta.a", 8 * nc),
                 at("%rate.a", 8 * nc), at("%force.a", 8 * nc)]
         L.emit("call void @equations(" + ", ".join(f"i64 {a}" for a in args) + ")")
 
-    # %u.bytes is defined inside the loop body on every pass
-    L.counted("%nt", lambda k: row(k))
+    L.counted("%nt", row)
     L.emit("ret void")
     params = ("i64 %nt, i64 %q.a, i64 %qd.a, i64 %u.a, i64 %ud.a, i64 %n_u, i64 %sw.a, "
               "i64 %gen.a, i64 %delta.a, i64 %rate.a, i64 %force.a")
@@ -653,8 +654,12 @@ class CompiledEquations:
 
     Attributes
     ----------
+    eq : Equations
+        The equations it was made from.
     ir : str
         The generated LLVM IR.
+    switches : ndarray (3,)
+        The run's inputs sw: friction on (1), creep on (1), V (m/s).
     """
 
     def __init__(self, eq: Equations) -> None:
@@ -668,10 +673,10 @@ class CompiledEquations:
         # and gen, delta, rate, force
         self._state = np.zeros(2 * n)
         self._u = np.zeros((2, eq.excitation.size + 1))
-        self._work = np.empty(n + 3 * nc)
-        self.switches = np.array([1.0, 1.0, float(eq.speed)])
+        self._work = np.zeros(n + 3 * nc)
         self._switch_sets = {(f, c): np.array([float(f), float(c), float(eq.speed)])
                              for f in (False, True) for c in (False, True)}
+        self.switches = self._switch_sets[True, True]
         s, u, w = self._state.ctypes.data, self._u.ctypes.data, self._work.ctypes.data
         self._addresses = (s, s + 8 * n, u, u + 8 * self._u.shape[1], w, w + 8 * n,
                            w + 8 * (n + nc), w + 8 * (n + 2 * nc))
@@ -719,15 +724,18 @@ class CompiledEquations:
         delta, rate, force : ndarray (nt, n_channels)
             Δ (m, rad; creepage for creep channels), Δ' and S (N, N·m).
         """
-        nt, nc = len(times), self.eq.n_channels
-        u, ud = self.eq.excitation(np.asarray(times, dtype=float))
-        pad = np.zeros((nt, 1))
-        u, ud = (np.ascontiguousarray(np.concatenate([x.reshape(nt, -1), pad], axis=1))
-                 for x in (u, ud))
-        gen = np.empty((nt, self.eq.n_dof))
-        delta, rate, force = (np.empty((nt, nc)) for _ in range(3))
+        nt, nc, n = len(times), self.eq.n_channels, self.eq.n_dof
         q = np.ascontiguousarray(q, dtype=float)
         qd = np.ascontiguousarray(qd, dtype=float)
+        if q.shape != (nt, n) or qd.shape != (nt, n):
+            raise ValueError(f"outputs: q and qd must have the shape ({nt}, {n}) of the "
+                             f"times and free coordinates, got {q.shape} and {qd.shape}")
+        u, ud = self.eq.excitation(np.asarray(times, dtype=float))
+        pad = np.zeros((nt, 1))
+        u, ud = (np.ascontiguousarray(np.concatenate(
+            [x.reshape(nt, self.eq.excitation.size), pad], axis=1)) for x in (u, ud))
+        gen = np.empty((nt, self.eq.n_dof))
+        delta, rate, force = (np.empty((nt, nc)) for _ in range(3))
         self._compiled.functions["rows"](
             nt, q.ctypes.data, qd.ctypes.data, u.ctypes.data, ud.ctypes.data, u.shape[1],
             self.switches.ctypes.data, gen.ctypes.data, delta.ctypes.data, rate.ctypes.data,
@@ -781,6 +789,9 @@ class CompiledEquations:
         eq = self.eq
         run = self._compiled.functions["rk4"]
         y = np.array(y0, dtype=float)
+        if y.shape != (2 * eq.n_dof,):
+            raise ValueError(f"rk4: y0 must hold [q, q'] of the {eq.n_dof} free coordinates, "
+                             f"shape ({2 * eq.n_dof},), got {y.shape}")
         stages = np.empty(4 * y.size)
         tmp = np.empty(y.size)
         n_out = steps // every + 1
@@ -798,7 +809,7 @@ class CompiledEquations:
                           tmp.ctypes.data)
             if written < 0:
                 t = (done + (-written) * every) * dt
-                check_state(eq, t, states[row - written - 1])
+                check_state(eq, t, states[row - written - 1], limit)
                 raise SimulationError(f"run of {eq.model.name!r} failed at t = {t:.6g} s")
             row += written
             done += n

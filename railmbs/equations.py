@@ -341,8 +341,21 @@ class Equations:
                            f"{', '.join(self.dof_names)}") from None
 
     def linearize(self, q0: np.ndarray | None = None, t: float = 0.0,
-                  friction: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                  friction: bool = False, forces: Any = None
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Mass, stiffness and damping matrices about q0 (finite differences).
+
+        Parameters
+        ----------
+        q0 : ndarray (n_dof,), m and rad, optional
+            The state (default: the nominal geometry).
+        t : float, s
+            Time (track inputs).
+        friction : bool
+            Keep dry friction (its regularised slope at zero sliding speed).
+        forces : callable, optional
+            ``forces(t, q, qd, friction=...)`` to differentiate, with the signature of
+            :meth:`generalized_forces` (default); e.g. the compiled equations'.
 
         Returns
         -------
@@ -352,16 +365,25 @@ class Equations:
         n = self.n_dof
         q0 = np.zeros(n) if q0 is None else np.asarray(q0, dtype=float)
         z = np.zeros(n)
-        f0 = self.generalized_forces(t, q0, z, friction=friction)
+        generalized_forces = forces or self.generalized_forces
+        f0 = generalized_forces(t, q0, z, friction=friction)
         K = np.zeros((n, n))
         D = np.zeros((n, n))
         for j in range(n):
             h = 1e-7
             dq = np.zeros(n)
             dq[j] = h
-            K[:, j] = -(self.generalized_forces(t, q0 + dq, z, friction=friction) - f0) / h
-            D[:, j] = -(self.generalized_forces(t, q0, dq, friction=friction) - f0) / h
+            K[:, j] = -(generalized_forces(t, q0 + dq, z, friction=friction) - f0) / h
+            D[:, j] = -(generalized_forces(t, q0, dq, friction=friction) - f0) / h
         return np.diag(self.mass), K, D
+
+
+def state_matrix(M: np.ndarray, K: np.ndarray, D: np.ndarray) -> np.ndarray:
+    """A of the first-order form [q, q']' = A·[q, q'] of M·q'' + D·q' + K·q = 0
+    (M diagonal; units 1/s and 1/s²)."""
+    n = M.shape[0]
+    minv = 1.0 / np.diag(M)
+    return np.block([[np.zeros((n, n)), np.eye(n)], [-minv[:, None] * K, -minv[:, None] * D]])
 
 
 def modes(eq: Equations, q0: np.ndarray | None = None,
@@ -386,9 +408,7 @@ def modes(eq: Equations, q0: np.ndarray | None = None,
     """
     M, K, D = eq.linearize(q0)
     n = eq.n_dof
-    minv = 1.0 / np.diag(M)
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-minv[:, None] * K, -minv[:, None] * D]])
-    lam, vec = np.linalg.eig(A)
+    lam, vec = np.linalg.eig(state_matrix(M, K, D))
     out = []
     for k in np.flatnonzero(lam.imag > 1e-9):
         f = abs(lam[k]) / (2.0 * math.pi)

@@ -73,7 +73,7 @@ from exudyn.utilities import CreateSymbolicUserFunction  # noqa: E402
 
 from railmbs.bodies import COORDINATES, GROUND, Body, BodyKind  # noqa: E402
 from railmbs.compiled import compiled  # noqa: E402
-from railmbs.equations import Equations  # noqa: E402
+from railmbs.equations import Equations, creepages  # noqa: E402
 from railmbs.errors import ModelError, SimulationError  # noqa: E402
 from railmbs.integrate import (DIVERGENCE_LIMIT, _check_times,  # noqa: E402
                                static_equilibrium)
@@ -609,9 +609,8 @@ class ExudynModel:
                      if pr.input is not None else (0.0, 0.0))
             if l.is_creep:
                 load = ops.maximum(done[law.load_link], 0.0)
-                dy = d[1] - u
-                eps_x = v[0] / var("V") - p["conicity"] * pr.side * dy / p["wheel_radius"]
-                eps_y = (v[1] - ud) / var("V") - rot[2]
+                eps_x, eps_y = creepages(p, pr.side, d[1] - u, v[0], v[1] - ud, rot[2],
+                                         var("V"))
                 sx, sy = CarterCreepLaw._evaluate(p, eps_x, eps_y, ops, load)
                 force[0] = force[0] + sx * var("creep")
                 force[1] = force[1] + sy * var("creep")

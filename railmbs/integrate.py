@@ -8,7 +8,7 @@ from typing import Callable
 
 import numpy as np
 
-from railmbs.equations import Equations
+from railmbs.equations import Equations, state_matrix
 from railmbs.errors import ModelError, SimulationError
 from railmbs.results import Results
 
@@ -74,10 +74,7 @@ def static_equilibrium(eq: Equations, q0: np.ndarray | None = None, tol: float =
     z = np.zeros(n)
     scale = max(float(np.max(np.abs(eq.weight))), 1.0)
 
-    forces = eq.generalized_forces
-    if compiled:
-        from railmbs.compiled import compiled as compile_equations
-        forces = compile_equations(eq).generalized_forces
+    forces = _generalized_forces(eq, compiled)
 
     def residual(x: np.ndarray) -> np.ndarray:
         return forces(0.0, x, z, friction=False, creep=False)
@@ -216,22 +213,9 @@ def rk4_step_limit(eq: Equations, q0: np.ndarray, output_interval: float = 1e-3,
     StepLimit
     """
     n = eq.n_dof
-    forces = eq.generalized_forces
-    if compiled:
-        from railmbs.compiled import compiled as compile_equations
-        forces = compile_equations(eq).generalized_forces
-    q0 = np.asarray(q0, dtype=float)
-    z = np.zeros(n)
-    f0 = forces(0.0, q0, z)
-    A = np.zeros((2 * n, 2 * n))
-    A[:n, n:] = np.eye(n)
-    h = 1e-7
-    for j in range(n):
-        dq = np.zeros(n)
-        dq[j] = h
-        A[n:, j] = (forces(0.0, q0 + dq, z) - f0) / h / eq.mass
-        A[n:, n + j] = (forces(0.0, q0, dq) - f0) / h / eq.mass
-    lam, vec = _largest_eigenvalues(A)
+    M, K, D = eq.linearize(np.asarray(q0, dtype=float), friction=True,
+                           forces=_generalized_forces(eq, compiled))
+    lam, vec = _largest_eigenvalues(state_matrix(M, K, D))
 
     def worst(dt: float) -> float:
         exact = np.maximum(1.0, np.exp(lam.real * dt))
@@ -254,6 +238,14 @@ def rk4_step_limit(eq: Equations, q0: np.ndarray, output_interval: float = 1e-3,
     every = max(1, math.ceil(output_interval / (STEP_MARGIN * dt_max))) if dt_max < math.inf else 1
     return StepLimit(dt_max, complex(lam[k]) if lam.size else 0j, coordinate,
                      output_interval / every)
+
+
+def _generalized_forces(eq: Equations, compiled: bool) -> Callable:
+    """The generalized forces of ``eq``, compiled (:mod:`railmbs.compiled`) or numpy."""
+    if compiled:
+        from railmbs.compiled import compiled as compile_equations
+        return compile_equations(eq).generalized_forces
+    return eq.generalized_forces
 
 
 def _check_times(duration: float, dt: float, output_interval: float | None) -> tuple[int, int]:
@@ -337,19 +329,21 @@ def rk4(eq: Equations, y0: np.ndarray, duration: float, dt: float,
     return times, states
 
 
-def check_state(eq: Equations, t: float, y: np.ndarray) -> None:
-    """Raise SimulationError if the state is NaN or diverged (m, rad beyond the limit)."""
+def check_state(eq: Equations, t: float, y: np.ndarray,
+                limit: float = DIVERGENCE_LIMIT) -> None:
+    """Raise SimulationError if the state is NaN or diverged (a coordinate beyond
+    ``limit``, m or rad)."""
     n = eq.n_dof
     if not np.all(np.isfinite(y)):
         bad = int(np.flatnonzero(~np.isfinite(y))[0]) % n
         raise SimulationError(f"run of {eq.model.name!r} went unstable at t = {t:.6g} s: "
                               f"{eq.dof_names[bad]} is NaN or infinite; reduce the step size")
     q = y[:n]
-    if q.size and np.max(np.abs(q)) > DIVERGENCE_LIMIT:
+    if q.size and np.max(np.abs(q)) > limit:
         bad = int(np.argmax(np.abs(q)))
         raise SimulationError(f"run of {eq.model.name!r} diverged at t = {t:.6g} s: "
                               f"{eq.dof_names[bad]} = {q[bad]:.3g} (beyond "
-                              f"{DIVERGENCE_LIMIT} m or rad)")
+                              f"{limit} m or rad)")
 
 
 def results_from_states(eq: Equations, times: np.ndarray, states: np.ndarray,

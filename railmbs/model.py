@@ -247,6 +247,10 @@ class Model(_Container):
                         problems.append(f"{where}: its law takes a force from link {dep!r}, "
                                         f"which itself depends on {src.depends_on!r}; "
                                         "expected a link with an independent law")
+                    elif isinstance(src.law, DryFrictionLaw):
+                        problems.append(f"{where}: its law takes a force from link {dep!r}, "
+                                        "a dry-friction link; expected a link with an "
+                                        "independent law (a spring, a contact)")
                     if src.is_creep:
                         problems.append(f"{where}: link {dep!r} is a creep link; expected a "
                                         "one-direction link")

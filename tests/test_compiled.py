@@ -131,11 +131,14 @@ class CubicLaw(ForceLaw):
         return p["k"] * delta * ops.square(delta) + p["c"] * ops.abs(rate) * rate
 
 
-def test_valid_user_law_compiled():
+def test_valid_user_law_and_constant_friction_compiled():
+    from railmbs.laws import DryFrictionLaw
     m = Model("cubic")
     m.add_body(Body("mass", "generic", 50.0, free=["z", "y"]))
     m.add_link(Link("cubic", "ground", "mass", "z", CubicLaw(1e9, 40.0)))
     m.add_link(Link("lateral", "ground", "mass", "y", LinearLaw(1e5, 10.0)))
+    # dry friction with a constant normal force (the draft gear of validation/bench.py)
+    m.add_link(Link("rub", "ground", "mass", "y", DryFrictionLaw(0.3, normal_force=2e3)))
     eq = Equations(m)
     for t, q, qd in zip(*random_states(eq, 3, seed=5)):
         assert_close(compiled(eq).accelerations(t, q, qd), eq.accelerations(t, q, qd))
@@ -164,9 +167,13 @@ def test_invalid_user_law_that_branches_is_a_clear_error():
 
 
 # ----------------------------------------------------------------- RK4
-def test_valid_rk4_compiled_matches_numpy_rk4():
-    """0.05 s of the loaded gondola from statics over ORE B176 at its stable step:
-    the two integrators agree to rounding (no amplification at a stable step)."""
+def test_valid_rk4_compiled_matches_numpy_rk4(monkeypatch):
+    """0.05 s of the loaded gondola from statics over ORE B176 at its stable step, in
+    chunks of 16 steps (the chunk boundaries, their track inputs and output rows are
+    exercised): the two integrators agree to rounding (no amplification at a stable
+    step)."""
+    import railmbs.compiled
+    monkeypatch.setattr(railmbs.compiled, "CHUNK_STEPS", 16)
     eq = vehicle_equations("gondola_loaded")
     st = static_equilibrium(eq)
     y0 = np.concatenate([st.q, np.zeros(eq.n_dof)])
@@ -198,12 +205,23 @@ def oscillator(k: float, c: float, mass: float = 100.0) -> Model:
     return m
 
 
-@pytest.mark.parametrize("engine_rk4", [True, False])
-def test_invalid_divergence_is_an_error_in_both_integrators(engine_rk4):
+def test_invalid_divergence_is_the_same_error_in_both_integrators():
     # 2 s steps on a 31.6 rad/s oscillator: |R| ≈ 600 per step, beyond 10 m in 3 steps
     eq = Equations(oscillator(1e5, 0.0))
-    with pytest.raises(SimulationError, match=r"diverged at t = .* mass\.z"):
-        rk4(eq, np.array([0.01, 0.0]), 40.0, 2.0, compiled=engine_rk4)
+    messages = []
+    for engine_rk4 in (True, False):
+        with pytest.raises(SimulationError, match=r"diverged at t = .* mass\.z") as err:
+            rk4(eq, np.array([0.01, 0.0]), 40.0, 2.0, compiled=engine_rk4)
+        messages.append(str(err.value))
+    assert messages[0] == messages[1]
+
+
+def test_invalid_state_of_the_wrong_size_is_refused():
+    eq = Equations(oscillator(1e5, 0.0))
+    with pytest.raises(ValueError, match=r"y0 must hold"):
+        compiled(eq).rk4(np.zeros(1), 10, 1, 1e-3, 10.0)
+    with pytest.raises(ValueError, match=r"q and qd must have the shape"):
+        compiled(eq).outputs(np.zeros(3), np.zeros((3, 2)), np.zeros((3, 2)))
 
 
 def test_invalid_nan_start_is_an_error():
@@ -212,10 +230,13 @@ def test_invalid_nan_start_is_an_error():
         rk4(eq, np.array([math.nan, 0.0]), 0.01, 1e-3)
 
 
-def test_valid_compiled_run_is_bit_identical_on_rerun():
+def test_valid_compiled_run_is_bit_identical_on_rerun(monkeypatch):
+    """A rerun, compiled anew (the kept compilations cleared), gives the same bits."""
+    import railmbs.compiled
     settings = RunSettings(duration=0.02, dt=1.25e-4, output_interval=1e-3, speed=20.0)
     model = railmbs.load(ROOT / "vehicles" / "gondola_loaded.yaml")
     a = simulate(model, settings, load_track(TRACK))
+    monkeypatch.setattr(railmbs.compiled, "_COMPILED", {})
     b = simulate(model, settings, load_track(TRACK))
     np.testing.assert_array_equal(a.coordinates, b.coordinates)
     assert a.metadata["integrator"].startswith("rk4, compiled")

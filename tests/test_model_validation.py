@@ -231,6 +231,11 @@ class TestModel:
                             DryFrictionLaw(0.1, normal_link="spring")))
             m.add_link(Link("wedge2", "ground", "mass", "z",
                             DryFrictionLaw(0.1, normal_link="wedge")))
+        elif problem == "normal_from_friction":
+            m.add_link(Link("wedge", "ground", "mass", "z",
+                            DryFrictionLaw(0.1, normal_force=1000.0)))
+            m.add_link(Link("wedge2", "ground", "mass", "z",
+                            DryFrictionLaw(0.1, normal_link="wedge")))
         elif problem == "creep_load_not_contact":
             m.add_body(Body("ws", "wheelset", 1200.0, (700, 100, 700), free=["y", "z", "yaw"]))
             m.add_link(Link("lat", "ground", "ws", "y", SPRING))
@@ -250,6 +255,8 @@ class TestModel:
         ("normal_link_missing", r"link 'wedge': its law takes a force from link 'sprung', "
                                 r"which does not exist; known links: spring, wedge"),
         ("normal_link_chain", r"link 'wedge2': .* 'wedge', which itself depends on 'spring'"),
+        ("normal_from_friction", r"link 'wedge2': .* from link 'wedge', a dry-friction link; "
+                                 r"expected a link with an independent law"),
         ("creep_load_not_contact", r"load_link 'spring' must be the vertical \(z\) contact "
                                    r"link of the same wheelset 'ws'"),
         ("empty", r"the model has no bodies"),

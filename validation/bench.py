@@ -186,34 +186,18 @@ def worker(spec: dict) -> dict:
         exudyn_engine.ExudynModel = Capturing
     out: dict = {"case": spec["case"], "bodies": len(model.bodies), "links": len(model.links),
                  "dof": len(model.dof_names())}
-    if spec.get("profile") and spec["engine"] == "equations":
-        import cProfile
-        import pstats
-        prof = cProfile.Profile()
+    if spec.get("warm_up"):
+        # one output interval of another vehicle first: what a process pays once
+        # (imports, LLVM's and Exudyn's set-up), reported apart; the timed run still
+        # builds and compiles its own model
+        from dataclasses import replace
         t0 = time.perf_counter()
-        prof.enable()
-        res = simulate(model, settings, track)
-        prof.disable()
-        wall = time.perf_counter() - t0
-        st = pstats.Stats(prof)
-        rows = sorted(st.stats.items(), key=lambda kv: kv[1][2], reverse=True)[:6]
-        total = sum(v[2] for v in st.stats.values())
-        out["profile"] = [{"function": f"{Path(k[0]).name}:{k[1]}({k[2]})",
-                           "tottime_s": v[2], "share": v[2] / total, "calls": v[1]}
-                          for k, v in rows]
-    else:
-        if spec.get("warm_up"):
-            # one output interval of another vehicle first: what a process pays once
-            # (imports, LLVM's and Exudyn's set-up),
-            # reported apart; the timed run still builds and compiles its own model
-            from dataclasses import replace
-            t0 = time.perf_counter()
-            simulate(railmbs.load(WARM_UP_VEHICLE),
-                     replace(settings, duration=spec["output_interval"]), track)
-            out["first_run_s"] = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        res = simulate(model, settings, track)
-        wall = time.perf_counter() - t0
+        simulate(railmbs.load(WARM_UP_VEHICLE),
+                 replace(settings, duration=spec["output_interval"]), track)
+        out["first_run_s"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    res = simulate(model, settings, track)
+    wall = time.perf_counter() - t0
     if spec.get("setup"):
         # the same run over one output interval: model build + statics, no integration to speak of
         from dataclasses import replace
@@ -239,7 +223,7 @@ def worker(spec: dict) -> dict:
     return out
 
 
-STEP_MARGIN_TEXT = "railmbs.integrate.STEP_MARGIN, divisor of the output interval"
+from railmbs.integrate import STEP_MARGIN  # noqa: E402
 
 
 def rk4_limit(output_interval: float):
@@ -339,7 +323,8 @@ def main(argv: list[str] | None = None) -> int:
     report["rk4_stability"] = limit.describe()
     print(f"Exudyn generalized-alpha dt = {args.dt:g} s; RK4 dt = {rk4_dt:g} s (stability limit "
           f"at statics {limit.dt_max:.3g} s, λ = {limit.eigenvalue.real:.4g} 1/s, mostly "
-          f"{limit.coordinate}; × {STEP_MARGIN_TEXT})", flush=True)
+          f"{limit.coordinate}; step: the largest divisor of the output interval at most "
+          f"{STEP_MARGIN} of the limit)", flush=True)
 
     for name, case in CASES.items():
         slow = name in ("exudyn-python", "equations-rk4")
