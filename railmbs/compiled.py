@@ -14,7 +14,8 @@ q'' = force / mass (eq. 6) is taken by the caller.
 Nothing is derived twice:
 
 * the kinematic coefficients are the :class:`Equations` arrays (``rows1``,
-  ``rows2``, ``arms1``, ``arms2``, ``force_dir``, ``moment_dir``, ...);
+  ``rows2``, ``arms1``, ``arms2``, ``force_dir``, ``moment_dir``, ...), and the
+  cross products of eq. 5 come from the numpy equations' own ``_cross``;
 * every force law is written by its own ``_evaluate`` (:mod:`railmbs.laws`)
   over :data:`IR_OPS`, elementary functions that emit instructions instead
   of computing (as the Exudyn translation records the same formula into
@@ -41,7 +42,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from railmbs.equations import Equations, creepages
+from railmbs.equations import Equations, _cross, creepages
 from railmbs.errors import ModelError, SimulationError
 from railmbs.laws import CarterCreepLaw, DryFrictionLaw
 
@@ -316,10 +317,12 @@ def _chunks(eq: Equations) -> list[_Chunk]:
             store(fn, int(cx), ex, rx, sx * on)
             store(fn, int(cy), ey, ry, sy * on)
 
-    # forces and moments by coordinate: +S on object 1, −S on object 2 (eq. 5)
+    # forces and moments by coordinate: +S on object 1, −S on object 2 (eq. 5). The
+    # cross products are those of the numpy equations (equations._cross), taken of
+    # basis vectors: the moment of S·e_a at arm r has component k = Σ_i r_i·(e_i × e_a)_k,
+    # and r = L + ω×L has component i = L_i + Σ_j ω_j·(e_j × L)_i.
+    basis = np.eye(3)
     terms: list[list[tuple[int, float, int, Any]]] = [[] for _ in range(n)]
-    cross = {0: ((4, 1.0, 2), (5, -1.0, 1)), 1: ((3, -1.0, 2), (5, 1.0, 0)),
-             2: ((3, 1.0, 1), (4, -1.0, 0))}     # r × e_a: (moment axis, sign, r component)
     for c in range(eq.n_channels):
         for sign, ends, arms in ((1.0, eq.end1, eq.arms1), (-1.0, eq.end2, eq.arms2)):
             b = int(ends[c])
@@ -329,9 +332,12 @@ def _chunks(eq: Equations) -> list[_Chunk]:
                 a = int(eq.force_dir[c].argmax())
                 if qmap[b, a] >= 0:
                     terms[qmap[b, a]].append((c, sign, b, None))
-                for axis, m_sign, comp in cross[a]:
-                    if qmap[b, axis] >= 0:
-                        terms[qmap[b, axis]].append((c, sign * m_sign, b, (comp, arms[c])))
+                lever = _cross(basis, basis[a])           # [i, k] = (e_i × e_a)_k
+                for k in range(3):
+                    for i in np.flatnonzero(lever[:, k]):
+                        if qmap[b, 3 + k] >= 0:
+                            terms[qmap[b, 3 + k]].append(
+                                (c, sign * float(lever[i, k]), b, (int(i), arms[c])))
             else:
                 k = 3 + int(eq.moment_dir[c].argmax())
                 if qmap[b, k] >= 0:
@@ -346,15 +352,12 @@ def _chunks(eq: Equations) -> list[_Chunk]:
                 v = s if sign > 0 else -s
             else:
                 comp, arm = moment
-                lx, ly, lz = (float(x) for x in arm)
-                th, ph, ps = (coordinate(fn, "q", b, k) for k in (3, 4, 5))
-                # the component of r = L + ω×L
-                const, pairs = ((lx, [(lz, ph), (-ly, ps)]), (ly, [(lx, ps), (-lz, th)]),
-                                (lz, [(ly, th), (-lx, ph)]))[comp]
-                r: Any = const
-                for k_, v_ in pairs:
-                    if k_ != 0.0 and v_ is not None:
-                        r = _add(r, v_ * k_)
+                turn = _cross(basis, arm)                  # [j, i] = (e_j × L)_i
+                r: Any = float(arm[comp])
+                for j in range(3):
+                    w = coordinate(fn, "q", b, 3 + j)
+                    if turn[j, comp] != 0.0 and w is not None:
+                        r = _add(r, w * float(turn[j, comp]))
                 if isinstance(r, float) and r == 0.0:
                     continue
                 v = (r * s) if sign > 0 else -(r * s)

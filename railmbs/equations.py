@@ -84,7 +84,7 @@ class _LawGroup:
 
 
 class Equations:
-    """The equations of motion of a model, compiled for fast evaluation.
+    """The equations of motion of a model, assembled once, evaluated vectorised (numpy).
 
     Parameters
     ----------
@@ -393,7 +393,7 @@ def modes(eq: Equations, q0: np.ndarray | None = None,
     Parameters
     ----------
     eq : Equations
-        The compiled equations.
+        The equations.
     q0 : ndarray, optional
         State to linearise about (m, rad), e.g. the static equilibrium.
     max_frequency : float, Hz

@@ -52,7 +52,7 @@ def static_equilibrium(eq: Equations, q0: np.ndarray | None = None, tol: float =
     Parameters
     ----------
     eq : Equations
-        The compiled equations.
+        The equations.
     q0 : ndarray, optional
         Starting guess (default: the nominal geometry, q = 0).
     tol : float, -
@@ -273,7 +273,7 @@ def rk4(eq: Equations, y0: np.ndarray, duration: float, dt: float,
     Parameters
     ----------
     eq : Equations
-        The compiled equations.
+        The equations.
     y0 : ndarray (2·n_dof,)
         Initial [q, q'].
     duration : float, s
@@ -348,8 +348,21 @@ def check_state(eq: Equations, t: float, y: np.ndarray,
 
 def results_from_states(eq: Equations, times: np.ndarray, states: np.ndarray,
                         metadata: dict, compiled: bool = True) -> Results:
-    """Evaluate accelerations and link channels at the output states (compiled, or
-    numpy on the whole batch at once)."""
+    """Evaluate accelerations and link channels at the output states.
+
+    Parameters
+    ----------
+    eq : Equations
+        The equations.
+    times : ndarray (nt,), s
+        Output times.
+    states : ndarray (nt, 2·n_dof)
+        [q, q'] at those times (m, rad; m/s, rad/s).
+    metadata : dict
+        The run's record.
+    compiled : bool
+        Evaluate with the compiled equations, or with numpy on the whole batch at once.
+    """
     n = eq.n_dof
     times = np.asarray(times, dtype=float)
     q, qd = states[:, :n], states[:, n:]
