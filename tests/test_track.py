@@ -316,6 +316,20 @@ class TestLoadTrack:
         assert np.var(z[:-1]) == pytest.approx(
             band_integral("ore_b176_low", "vertical", 0.5, 80.0), rel=0.02)
 
+    @pytest.mark.parametrize("pair", [("ore_b176_low_1520", "ore_b176_low_1435"),
+                                      ("fra_class_4_1520", "fra_class_4_1435"),
+                                      ("kink_isolated", "kink_isolated_1435")],
+                             ids=lambda p: p[1])
+    def test_valid_standard_gauge_copy_is_the_same_irregularity(self, pair):
+        # the 1435 mm files must describe the same rails as their 1520 mm originals: only
+        # the nominal gauge differs (the generators never read it)
+        a, b = (load_track(TRACKS / f"{n}.yaml") for n in pair)
+        assert (a.gauge, b.gauge) == (1.52, 1.435)
+        assert (a.start, a.end, a.step) == (b.start, b.end, b.step)
+        for ch in TRACK_INPUTS:
+            np.testing.assert_array_equal(a.samples(ch), b.samples(ch))
+        assert any(np.ptp(b.samples(ch)) > 1e-3 for ch in TRACK_INPUTS)
+
     def test_valid_shipped_dip(self):
         t = load_track(TRACKS / "dip_isolated.yaml")
         u, _ = t.evaluate("vertical_right", np.array([99.0, 109.45, 119.0]))
