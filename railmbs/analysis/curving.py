@@ -16,7 +16,12 @@ per wheel: the longitudinal and lateral creep forces, the flange force, Q (the
 vertical wheel force) and Y (the lateral wheel–rail force: creep and flange of that
 wheel only, :func:`railmbs.model.wheels.wheel_contacts`; suspension and rig springs
 never count), all as forces of the wheel on the rail in the track frame (N; +x
-forward, +y right, Q + down); the car
+forward, +y right, Q + down). A profile contact link (:mod:`railmbs.model.wheelrail`)
+carries them all in its channels: Q its ``.z``, Y its ``.y``, the longitudinal creep
+force its ``.x``; its lateral creep force is what creep adds to ``.y`` (the same state
+evaluated with creep off gives the normal force's share), and its "flange" force is
+that normal share of Y (N·sin γ: on the tread the gravitational part, in flange contact
+the flange force); the wear number takes the creep force in the contact plane. The car
 body's unbalanced lateral acceleration (the sum of its links' lateral forces over
 its mass, in the track plane, m/s², + right) against V²κ·cos φt − g·sin φt.
 
@@ -208,9 +213,10 @@ def _state(eq: Equations, q: np.ndarray, t: float, kappa: float, h: float, engin
     net = 0.0
     index = {b.name: i for i, b in enumerate(model.bodies)}
     full = eq.full(q)
+    normal_only = None
     for contact in wheel_contacts(model):
-        if contact.creep is None:    # no creep link: nothing rolls (profile contacts, whose
-            continue                 # channels are not creepages, are not curved here yet)
+        if contact.creep is None and contact.profile is None:
+            continue                 # no creep link: nothing rolls
         ws = contact.wheelset
         i = index[ws]
         if ws not in wheelsets:
@@ -219,14 +225,27 @@ def _state(eq: Equations, q: np.ndarray, t: float, kappa: float, h: float, engin
                                           (-math.copysign(1.0, kappa) * yaw) if kappa else yaw)
         cx = eq.channel_index(contact.longitudinal_channel)
         cy = eq.channel_index(contact.lateral_creep_channel)
-        flange = sum(float(force[eq.channel_index(f)]) for f in contact.flanges)
         load = float(force[eq.channel_index(contact.normal)])
         y_force = float(sum(force[eq.channel_index(c)] for c in contact.lateral_channels))
         net += y_force
-        wear = abs(float(force[cx] * delta[cx])) + abs(float(force[cy] * delta[cy]))
+        if contact.profile is None:
+            flange = sum(float(force[eq.channel_index(f)]) for f in contact.flanges)
+            creep_y = float(force[cy])
+            wear = abs(float(force[cx] * delta[cx])) + abs(float(force[cy] * delta[cy]))
+        else:                        # the normal force's share: the same state, creep off
+            if normal_only is None:
+                normal_only = eq.link_state(t, q, np.zeros_like(q), friction=False,
+                                            creep=False)[2]
+            cz = eq.channel_index(contact.normal)
+            creep_y = float(force[cy] - normal_only[cy])
+            flange = y_force - creep_y
+            # the creep force in the contact plane: its y and z parts in the track frame
+            tangential = math.copysign(math.hypot(creep_y, float(force[cz] - normal_only[cz])),
+                                       creep_y)
+            wear = abs(float(force[cx] * delta[cx])) + abs(tangential * float(delta[cy]))
         wheelsets[ws].wheels.append(WheelState(
-            contact.creep, "right" if contact.side == "R" else "left", float(force[cx]),
-            float(force[cy]), flange, load, y_force, wear))
+            contact.creep or contact.profile, "right" if contact.side == "R" else "left",
+            float(force[cx]), creep_y, flange, load, y_force, wear))
     car = max((b for b in model.bodies if b.kind is BodyKind.CAR_BODY),
               key=lambda b: b.mass, default=None)
     lateral = math.nan

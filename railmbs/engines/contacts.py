@@ -125,15 +125,12 @@ def contact_groups(model: Model, ch_of: dict[str, list[int]], track: Any,
     ch_of : dict
         Channel indices of every link.
     track : Track
-        The track (a layout is refused for now).
+        The track (on a layout, the curve's rate inputs of the links' x, y and yaw
+        channels are subtracted with the track's, :mod:`railmbs.engines.curving`).
     rail_input : dict
         The track input that lays each link's rail, by link name (none: not given).
     """
     links = [link for link in model.links if link.is_contact]
-    if links and track.layout is not None:
-        raise ModelError(f"model {model.name!r}: profile contact links (direction: contact) "
-                         f"do not run on a track with a layout yet (track {track.name!r}); "
-                         "use a straight track")
     by_law: dict[type, list[Link]] = {}
     for link in links:
         by_law.setdefault(type(link.law.creep_law), []).append(link)

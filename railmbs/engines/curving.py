@@ -39,6 +39,11 @@ inputs u'_x = V·κ·(cos φt·Y_c − sin φt·Z_c) and u'_y = V·φt'·Z_c, so
 wheel ε_x = ±b·ψ'/V + γ·y/r0 terms as before − κ·cos φt·Y_c (the −b/R of
 the absolute yaw rate, zero on the pure-rolling line y0 = −κ·r0·b·cos φt/γ),
 and ε_y keeps its yaw relative to the local tangent (the frame's own axis).
+A profile contact link (:mod:`railmbs.model.wheelrail`) gets the same u'_x and u'_y at
+its nominal contact point (Y_c = ±b, Z_c), so that its ξ gains −κ·cos φt·Y_c against
+the rolling-radius difference (pure rolling where r_σ − r0 = −σ·r0·b·κ·cos φt), and its
+yaw channel's rate the frame's yaw rate, u'_ψ = −V·κ·cos φt: the wheel turns against
+the rail at ψ' + V·κ·cos φt, which is what its spin creepage sees.
 
 Pseudo-forces on every body (its frame accelerates with the curve): lateral
 F_y = m·(g·sin φt − V²·κ·cos φt), normal F_z = m·(g·cos φt + V²·κ·sin φt)
@@ -63,6 +68,11 @@ from railmbs.track.layout import Layout
 
 LOADED = (1, 2, 5)
 """Body coordinates that carry the curve's pseudo-forces: Y, Z and yaw."""
+
+CONTACT_RATES = {"x": 0, "y": 1, "yaw": 2}
+"""Channels of a profile contact link (:mod:`railmbs.model.wheelrail`) that get the
+curve's rate inputs, and which: 0 the rail's longitudinal rate at the contact (u'_x),
+1 its lateral rate (u'_y), 2 the frame's yaw rate (u'_ψ = −V·κ·cos φt, for the spin)."""
 
 
 def _skew(w: np.ndarray) -> np.ndarray:
@@ -122,8 +132,9 @@ class CurveInputs:
         for link in eq.links:
             sp = station(link.point[0])
             for comp in link.components:
-                if link.is_creep:
-                    creep_rows.append((c, comp, link.point[1], link.point[2], sp))
+                if link.is_creep or (link.is_contact and comp in CONTACT_RATES):
+                    creep_rows.append((c, CONTACT_RATES.get(comp, AXIS[comp]),
+                                       link.point[1], link.point[2], sp))
                     c += 1
                     continue
                 per_end = []
@@ -151,7 +162,7 @@ class CurveInputs:
         self._geo_local = np.array([[e[1] for e in pe] for pe in ends]).reshape(-1, 2, 3)
         self._geo_straight = np.array([[e[2] for e in pe] for pe in ends]).reshape(-1, 2, 3)
         self._creep_channels = np.array([r[0] for r in creep_rows], dtype=int)
-        self._creep_comp = np.array([AXIS[r[1]] for r in creep_rows], dtype=int)
+        self._creep_comp = np.array([r[1] for r in creep_rows], dtype=int)
         self._creep_y = np.array([r[2] for r in creep_rows], dtype=float)
         self._creep_z = np.array([r[3] for r in creep_rows], dtype=float)
         self._creep_station = np.array([r[4] for r in creep_rows], dtype=int)
@@ -262,7 +273,9 @@ class CurveInputs:
             kc, ph, wx = kappa[:, k], phi[:, k], w[:, k, 0]
             x_rate = v * kc * (np.cos(ph) * self._creep_y - np.sin(ph) * self._creep_z)
             y_rate = v * wx * self._creep_z
-            ud[:, ng:] = np.where(self._creep_comp == 0, x_rate, y_rate)
+            yaw_rate = -v * kc * np.cos(ph)
+            ud[:, ng:] = np.where(self._creep_comp == 0, x_rate,
+                                  np.where(self._creep_comp == 1, y_rate, yaw_rate))
         return u.reshape(t.shape + (self.n_links,)), ud.reshape(t.shape + (self.n_links,))
 
     def loads(self, t: float | np.ndarray) -> np.ndarray:

@@ -91,8 +91,8 @@ def _column(table: Any, name: str) -> np.ndarray:
         raise ModelError(f"contact table: no column {name!r}") from None
 
 
-def wheel_columns(table: Any, side: float, shear_modulus: float, poisson: float
-                  ) -> dict[str, Column]:
+def wheel_columns(table: Any, side: float, shear_modulus: float, poisson: float,
+                  radius: float | None = None) -> dict[str, Column]:
     """The link's columns of one wheel from a contact table.
 
     Parameters
@@ -107,6 +107,13 @@ def wheel_columns(table: Any, side: float, shear_modulus: float, poisson: float
         G of wheel and rail.
     poisson : float, -
         ν.
+    radius : float, m, optional
+        The nominal rolling radius r0 of the link (its nominal spin V/r0). Given, the
+        ``r`` column is r0 + (r − r_c), r_c the centred wheelset's rolling radius (the
+        mean of both wheels' at y = 0): the wheelset spins at V/r_c, where its wheels
+        roll without slip when centred, whatever the taping-line radius the profiles
+        were placed at (without it, 1520 new/R65 has r_c = r0 + 0.516 mm and every wheel
+        slipped at ξ = −1.09e-3 on straight track). Not given: the table's r.
 
     Returns
     -------
@@ -126,6 +133,11 @@ def wheel_columns(table: Any, side: float, shear_modulus: float, poisson: float
     roll, z = _column(table, "roll"), _column(table, "z")
     z = z - np.interp(0.0, y, z)      # from the centred rigid contact: q = 0 touches
     r, angle = _column(table, f"r_{name}"), _column(table, f"angle_{name}")
+    rolling = r
+    if radius is not None:          # the centred wheelset rolls without slip
+        centred = 0.5 * sum(float(np.interp(0.0, y, _column(table, f"r_{n}")))
+                            for n in SIDES.values())
+        rolling = r - centred + radius
     a = _column(table, f"Y_{name}") - y
     a1 = 0.5 * _column(table, f"kwx_{name}")
     b1 = 0.5 * (_column(table, f"kwy_{name}") + _column(table, f"kry_{name}"))
@@ -137,7 +149,7 @@ def wheel_columns(table: Any, side: float, shear_modulus: float, poisson: float
                          f"B1 = {b1[bad[0]]:.4g} 1/m)")
     depth = r + a * roll
     cos, sin = np.cos(angle), np.sin(angle)
-    values = {"roll0": roll, "z0": z, "r": r, "a": a, "depth": depth, "cos": cos, "sin": sin,
+    values = {"roll0": roll, "z0": z, "r": rolling, "a": a, "depth": depth, "cos": cos, "sin": sin,
               "arm": a * cos - side * depth * sin}
     values.update(patch_constants(a1, b1, shear_modulus, poisson))
     # derivatives by y at the grid points (central differences, one-sided at the ends),
@@ -256,7 +268,8 @@ class ProfileContactLaw(ForceLaw):
         key = float(side)
         made = self.__dict__.setdefault("_made", {})
         if key not in made:
-            made[key] = wheel_columns(self.table, key, self.shear_modulus, self.poisson)
+            made[key] = wheel_columns(self.table, key, self.shear_modulus, self.poisson,
+                                      self.wheel_radius)
         return made[key]
 
     def fingerprint(self, side: float) -> list:

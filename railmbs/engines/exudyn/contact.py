@@ -8,7 +8,9 @@ rotation (roll, yaw), and evaluates :func:`railmbs.model.wheelrail.contact_force
 equations engine's formula, with the table as a balanced ``IfThenElse`` tree
 (:meth:`railmbs.engines.exudyn.symbolic.SymbolicOps.table`, the same numbers as numpy's
 lookup). Its forces act on the fixed axes (marker 0 never rotates), its moments are the
-roll and yaw channels'.
+roll and yaw channels'. On a layout the channels' curve inputs (:mod:`railmbs.engines.
+curving`: the rail's rates at the contact, the frame's yaw rate) are subtracted as in the
+equations.
 """
 
 from __future__ import annotations
@@ -36,6 +38,7 @@ class ContactPrepared:
     columns: dict
     inputs: tuple            # (y input, z input): index in the track inputs, or None
     rail_input: int | None   # the input that lays the rail (its rate is V·u')
+    curve: tuple = (None,) * 5   # per channel: index of its curve input, or None
 
 
 def rail_pairs(model: Any) -> dict[str, str]:
@@ -70,7 +73,8 @@ def prepare(xm: Any, link: Any) -> ContactPrepared:
     return ContactPrepared(
         link.name, group.cls, {k: float(v[j]) for k, v in group.geometry.items()},
         {k: float(v[j]) for k, v in group.creep_params.items()}, group.link_columns[j],
-        (where.get(chans[1]), where.get(chans[2])), rail if rail >= 0 else None)
+        (where.get(chans[1]), where.get(chans[2])), rail if rail >= 0 else None,
+        xm._curve_of(link))
 
 
 def contact_group_forces(pr: ContactPrepared, d: list, v: list, rot: list, ops: Any,
@@ -80,8 +84,13 @@ def contact_group_forces(pr: ContactPrepared, d: list, v: list, rot: list, ops: 
     iy, iz = pr.inputs
     uy, udy = (var(f"u{iy}"), var(f"ud{iy}")) if iy is not None else (0.0, 0.0)
     uz, udz = (var(f"u{iz}"), var(f"ud{iz}")) if iz is not None else (0.0, 0.0)
-    delta = (d[0], d[1] - uy, d[2] - uz, rot[0], rot[2])
-    rate = (v[0], v[1] - udy, v[2] - udz, v[3], v[5])
+    delta = [d[0], d[1] - uy, d[2] - uz, rot[0], rot[2]]
+    rate = [v[0], v[1] - udy, v[2] - udz, v[3], v[5]]
+    for k, index in enumerate(pr.curve):      # on a layout: the curve's inputs
+        if index is not None:
+            delta[k] = delta[k] - var(f"u{index}")
+            rate[k] = rate[k] - var(f"ud{index}")
+    delta, rate = tuple(delta), tuple(rate)
     rail_rate = var(f"ud{pr.rail_input}") if pr.rail_input is not None else 0.0
     forces, outputs = contact_forces(pr.geometry, pr.cls, pr.creep, pr.columns, delta, rate,
                                      var("V"), rail_rate, var("creep"), ops)
@@ -93,8 +102,6 @@ def add_contact_connector(xm: Any, link: Any) -> None:
     """The connector of one profile contact link, registered with the translation."""
     from exudyn.itemInterface import ObjectConnectorRigidBodySpringDamper
 
-    if xm.eq.curve is not None:
-        raise ModelError("profile contact links do not run on a track with a layout yet")
     m0, p0 = xm._marker(link.lower, np.asarray(link.point_on(1)))
     m1, p1 = xm._marker(link.upper, np.asarray(link.point_on(2)))
     nominal = np.asarray(p1, dtype=float) - np.asarray(p0, dtype=float)
