@@ -142,3 +142,49 @@ class TestBadFiles:
     def test_missing_file(self, tmp_path):
         with pytest.raises(InputFileError, match="no such profile file"):
             read_profile(tmp_path / "none.prw")
+
+
+def _first_crossing_all_pairs(x: np.ndarray, z: np.ndarray) -> tuple[int, int] | None:
+    """The first crossing pair of non-adjacent segments (i, then j ascending), every pair
+    tested (the brute force the pruned check must agree with)."""
+    segments = list(zip(x[:-1], z[:-1], x[1:], z[1:]))
+
+    def orient(px, pz, qx, qz, rx, rz):
+        return (qx - px) * (rz - pz) - (qz - pz) * (rx - px)
+
+    for i, (ax, az, bx, bz) in enumerate(segments):
+        for j in range(i + 2, len(segments)):
+            cx, cz, ex, ez = segments[j]
+            scale = math.hypot(bx - ax, bz - az) * math.hypot(ex - cx, ez - cz) * 1e-12
+            if (orient(ax, az, bx, bz, cx, cz) * orient(ax, az, bx, bz, ex, ez) < -scale and
+                    orient(cx, cz, ex, ez, ax, az) * orient(cx, cz, ex, ez, bx, bz) < -scale):
+                return i, j
+    return None
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_self_intersection_check_finds_the_first_crossing(seed):
+    """The check tests only the segment pairs whose lateral extents overlap; on random
+    polylines (walks, scatters and grid-rounded ones with shared and collinear points) it
+    reports the same first crossing as testing every pair, and passes where there is none."""
+    from railmbs.contact.profiles import Profile, _check_self_intersection
+    rng = np.random.default_rng(seed)
+    found = 0
+    for case in range(150):
+        n = int(rng.integers(3, 40))
+        x = rng.normal(size=n).cumsum() if case % 3 else rng.normal(size=n)
+        z = rng.normal(size=n) * (0.05 if case % 2 else 1.0)
+        if case % 5 == 0:
+            x, z = np.round(x, 1), np.round(z, 1)
+        expected = _first_crossing_all_pairs(x, z)
+        p = Profile("rail", x, z, path="p.csv", lines=np.arange(n) + 2)
+        if expected is None:
+            _check_self_intersection(p)
+            continue
+        i, j = expected
+        with pytest.raises(InputFileError, match=(
+                rf"p.csv, line {j + 3}: the rail profile crosses itself \(segment of points "
+                rf"{i + 1}-{i + 2} and {j + 1}-{j + 2}\)")):
+            _check_self_intersection(p)
+        found += 1
+    assert 20 < found < 150        # both verdicts occur

@@ -36,8 +36,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicSpline, make_smoothing_spline
-from scipy.ndimage import minimum_filter1d
 
 from railmbs.cachedir import atomic_write, cache_root
 from railmbs.contact.profiles import Profile, contact_range
@@ -180,6 +178,9 @@ class _Curve:
         keep = np.concatenate(([True], x[1:] > np.maximum.accumulate(x)[:-1] + 1e-9))
         x, z = x[keep], z[keep]
         t = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(x), np.diff(z)))))
+        # scipy only here, when a table is computed (0.5-0.9 s to import; a run whose
+        # table comes from the cache never imports it)
+        from scipy.interpolate import CubicSpline, make_smoothing_spline
         if smoothing > 0:
             lam = smoothing ** 4 / float(np.mean(np.diff(t)))
             self.sx = make_smoothing_spline(t, x, lam=lam)
@@ -452,6 +453,7 @@ def _solve(wr: _Wheel, wl: _Wheel, rr: _PlacedRail, rl: _PlacedRail,
 def _side_detail(wheel: _Wheel, rail: _PlacedRail, y: np.ndarray, phi: np.ndarray,
                  h: np.ndarray) -> dict[str, np.ndarray]:
     """Contact point, radius, angle, curvatures and the second contact of one wheel."""
+    from scipy.ndimage import minimum_filter1d     # as _Curve: only computing a table
     c, sn = np.cos(phi), np.sin(phi)
     gap = _gap(wheel, rail, y, c, sn) + h[:, None]
     gmin, i, t = _refine(gap)

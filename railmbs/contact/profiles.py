@@ -240,8 +240,29 @@ def contact_range(p: Profile) -> tuple[int, int]:
     return lo, hi
 
 
+def _overlapping_pairs(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Index pairs (i, j), i < j − 1, of the intervals [lo, hi] that overlap, in the order
+    of :func:`numpy.triu_indices` (i, then j ascending)."""
+    order = np.argsort(lo, kind="stable")
+    slo, shi = lo[order], hi[order]
+    # in the order of lo, interval a overlaps the later b exactly when lo_b <= hi_a
+    ends = np.searchsorted(slo, shi, side="right")
+    counts = np.maximum(ends - np.arange(len(slo)) - 1, 0)
+    first = np.repeat(np.arange(len(slo)), counts)
+    offset = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+    a, b = order[first], order[first + 1 + offset]
+    i, j = np.minimum(a, b), np.maximum(a, b)
+    keep = j >= i + 2                       # adjacent segments share a point
+    i, j = i[keep], j[keep]
+    k = np.lexsort((j, i))
+    return i[k], j[k]
+
+
 def _check_self_intersection(p: Profile) -> None:
-    """Non-adjacent segments of the polyline must not cross (O(n^2), vectorised)."""
+    """Non-adjacent segments of the polyline must not cross. Only pairs whose lateral
+    extents overlap can cross (a crossing point lies in both), so only those are tested
+    (vectorised): the same verdict as testing all O(n^2) pairs, 0.39 s -> a few ms for the
+    1520 mm wheel's 4000 segments."""
     x, z = p.y, p.z
     ax, az, bx, bz = x[:-1], z[:-1], x[1:], z[1:]
     m = len(ax)
@@ -256,7 +277,7 @@ def _check_self_intersection(p: Profile) -> None:
     def orient(px, pz, qx, qz, rx, rz):
         return (qx - px) * (rz - pz) - (qz - pz) * (rx - px)
 
-    i, j = np.triu_indices(m, k=2)
+    i, j = _overlapping_pairs(np.minimum(ax, bx), np.maximum(ax, bx))
     o1 = orient(ax[i], az[i], bx[i], bz[i], ax[j], az[j])
     o2 = orient(ax[i], az[i], bx[i], bz[i], bx[j], bz[j])
     o3 = orient(ax[j], az[j], bx[j], bz[j], ax[i], az[i])
