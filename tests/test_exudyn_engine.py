@@ -194,6 +194,30 @@ class TestRuns:
         with pytest.raises(rm.SimulationError, match="unstable|diverged|failed"):
             rm.simulate(stiff, s)
 
+    @pytest.mark.parametrize("locked_mass, still", [(None, True), (0.0, False)],
+                             ids=["phantom mass", "without it"])
+    def test_valid_rk44_holds_locked_coordinates_within_a_step(self, monkeypatch,
+                                                               locked_mass, still):
+        """The loaded gondola at rest on perfect track from statics stays at rest under
+        RK44 at 1e-4 s (every wheelset's yaw rate below 1e-9 rad/s over 5 ms; the
+        equations and generalized-alpha give 1e-12). Without the phantom mass on the
+        locked coordinates (locks.LOCKED_MASS = 0) Exudyn's explicit solver lets a track
+        node's locked x (1 kg) move inside the stages under the creep damper f11/V and
+        the wheelsets' yaw diverges (2.8e-4 rad/s after 2 ms, measured), which this
+        test shows too, so that it can fail."""
+        from pathlib import Path
+
+        from railmbs.engines.exudyn import locks
+        if locked_mass is not None:
+            monkeypatch.setattr(locks, "LOCKED_MASS", locked_mass)
+        root = Path(__file__).resolve().parents[1]
+        model = rm.load(root / "vehicles" / "gondola_loaded.yaml")
+        res = rm.simulate(model, rm.RunSettings(duration=0.005, dt=1e-4, output_interval=1e-3,
+                                                speed=V, engine="exudyn", solver="rk44"))
+        rates = [np.max(np.abs(res.velocities[:, res.body_index(f"ws{k}"), 5]))
+                 for k in range(1, 5)]
+        assert (max(rates) < 1e-9) == still, rates
+
     def test_invalid_unknown_solver(self):
         s = rm.RunSettings(duration=0.1, engine="exudyn", solver="euler")
         with pytest.raises(rm.ModelError, match="unknown Exudyn solver 'euler'"):

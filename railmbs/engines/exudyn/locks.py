@@ -83,7 +83,7 @@ def lock_coordinates(mbs: Any, ground_node: int, ground_marker: int, node: int,
     coordinates : list of int
         Indices (0-5: x, y, z, roll, pitch, yaw) of its locked coordinates.
     """
-    if coordinates:
+    if coordinates and LOCKED_MASS > 0.0:
         phantom = np.zeros(6)
         phantom[list(coordinates)] = LOCKED_MASS
         mbs.AddObject(ObjectGenericODE2(nodeNumbers=[node], massMatrix=np.diag(phantom)))
