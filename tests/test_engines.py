@@ -102,3 +102,17 @@ class TestLinearize:
     def test_invalid_exudyn_state_of_wrong_size(self):
         with pytest.raises(rm.ModelError, match=r"q0 must have the shape \(6,\)"):
             get_engine("exudyn").linearize(box(), 0.0, np.zeros(5))
+
+
+def test_versions_are_the_installed_distributions():
+    """The run record's versions, read from the dist-info directories' names (without
+    importlib.metadata), equal importlib.metadata's; a distribution with no dist-info beside
+    it falls back to importlib.metadata (pyyaml: its package is 'yaml')."""
+    from importlib import metadata
+
+    from railmbs.engines.base import _installed_version, versions
+    v = versions()
+    for name in ("llvmlite", "exudyn"):
+        assert v[name] == metadata.version(name), name
+    assert v["numpy"] == metadata.version("numpy")
+    assert _installed_version("pyyaml") == metadata.version("pyyaml")

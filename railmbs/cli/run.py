@@ -35,7 +35,6 @@ from railmbs.errors import InputFileError, RunFailedError, SimulationError
 def cmd_simulate(args: argparse.Namespace) -> int:
     """``railmbs simulate``."""
     from railmbs.io.geometry import body_geometry, wheel_contacts
-    from railmbs.io.plots import expand_channels
     from railmbs.io.resultfiles import check_output_directory
     from railmbs.io.scene import Scene
 
@@ -46,6 +45,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     links = [n.strip() for n in args.plot_links.split(",") if n.strip()]
     if links:
         from railmbs.engines.per_run import equations_for
+        from railmbs.io.plots import expand_channels
         channels = equations_for(model, settings.speed, track).channels
         try:
             expand_channels(channels, links)
@@ -81,9 +81,6 @@ DIR + this (never DIR itself, so that DIR stays free for the run that works)."""
 def _run_and_write(model, track, settings, record: dict, out: Path, overwrite: bool,
                    progress: TextProgress | None, keep_failed: bool = False) -> int:
     from railmbs.engines.base import simulate, versions
-    from railmbs.io.animation import write_animation
-    from railmbs.io.geometry import BodyGeometry
-    from railmbs.io.plots import plot_results
     from railmbs.io.resultfiles import (
         RUN_FILE,
         RUN_FORMAT,
@@ -134,12 +131,15 @@ def _run_and_write(model, track, settings, record: dict, out: Path, overwrite: b
     with atomic_directory(out, overwrite) as tmp:
         files = write_results(results, tmp, csv=bool(options.get("csv", False)))
         if options["plots"]:
+            from railmbs.io.geometry import BodyGeometry
+            from railmbs.io.plots import plot_results
             (tmp / "plots").mkdir()
             geometry = [BodyGeometry.from_json(g) for g in record["bodies"]]
             files += [f"plots/{f}" for f in plot_results(
                 results, tmp / "plots", record["wheel_contacts"], options["plot_links"],
                 geometry, getattr(track, "layout", None), settings.speed)]
         if options["animation"]:
+            from railmbs.io.animation import write_animation
             motion = SceneMotion(Scene.from_json(record["scene"]), results, options["scale"],
                                  track, settings.speed)
             n = write_animation(motion, tmp / "animation.gif", title=model.name)

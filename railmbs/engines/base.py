@@ -20,6 +20,7 @@ from __future__ import annotations
 import importlib
 import platform
 from dataclasses import asdict, dataclass
+from pathlib import Path
 from typing import Callable
 
 import numpy as np
@@ -98,21 +99,44 @@ STARTS = ("static", "nominal")
 """Initial states a run can start from."""
 
 
-def versions() -> dict[str, str]:
-    """Versions of railmbs, Python, numpy, llvmlite and (if installed) Exudyn.
+def _installed_version(name: str) -> str:
+    """The version of the installed distribution ``name``, from the name of its
+    ``NAME-VERSION.dist-info`` directory beside the package (the wheel format's rule),
+    without importing it or importlib.metadata (20-35 ms to import, of a 0.6 s run);
+    importlib.metadata where there is no such directory (another kind of install)."""
+    from importlib.util import find_spec
+    try:
+        spec = find_spec(name)
+    except (ImportError, ValueError):
+        spec = None
+    if spec is not None and spec.origin:
+        site = Path(spec.origin).resolve().parent.parent
+        found = sorted(site.glob(f"{name}-*.dist-info"))
+        if len(found) == 1:
+            return found[0].name[len(name) + 1:-len(".dist-info")]
+    from importlib import metadata as _metadata
+    try:
+        return _metadata.version(name)
+    except _metadata.PackageNotFoundError:  # pragma: no cover - both are dependencies
+        return "not installed"
 
-    Read from the installed packages' metadata, not by importing them: importing
+
+_VERSIONS: dict[str, str] = {}
+
+
+def versions() -> dict[str, str]:
+    """Versions of railmbs, Python, numpy, llvmlite and (if installed) Exudyn (looked up
+    once per process).
+
+    Read from the installed packages' dist-info, not by importing them: importing
     Exudyn also imports matplotlib, 0.25 s of a 1 s run of the equations engine.
     """
-    from importlib import metadata as _metadata
-    out = {"railmbs": __version__, "python": platform.python_version(),
-           "numpy": np.__version__}
-    for name in ("llvmlite", "exudyn"):
-        try:
-            out[name] = _metadata.version(name)
-        except _metadata.PackageNotFoundError:  # pragma: no cover - both are dependencies
-            out[name] = "not installed"
-    return out
+    if not _VERSIONS:
+        _VERSIONS.update({"railmbs": __version__, "python": platform.python_version(),
+                          "numpy": np.__version__})
+        for name in ("llvmlite", "exudyn"):
+            _VERSIONS[name] = _installed_version(name)
+    return dict(_VERSIONS)
 
 
 def metadata(model: Model, track: Track, settings: RunSettings, **extra) -> dict:

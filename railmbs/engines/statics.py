@@ -248,7 +248,7 @@ def wheel_loads(eq: Equations, q: np.ndarray, t: float = 0.0,
     _, _, force, _ = eq.link_state(t, q, np.zeros(eq.n_dof), friction=False, creep=False,
                                    input_scale=input_scale)
     names = {}
-    for c in np.unique(eq.creep_load):
+    for c in sorted(set(eq.creep_load.tolist())):  # np.unique would import numpy.ma (14 ms)
         names[eq.channels[int(c)]] = float(force[int(c)])
     return names
 
