@@ -16,6 +16,16 @@ from pathlib import Path
 CACHE_ENV = "RAILMBS_CACHE_DIR"
 """Environment variable naming the cache root."""
 
+NO_CACHE_ENV = "RAILMBS_NO_CACHE"
+"""Environment variable switching the caches of compiled code and wheel columns off (any
+value but empty or ``0``); set by ``--no-cache`` so that a sweep's worker processes
+inherit it."""
+
+
+def enabled() -> bool:
+    """Whether the caches of compiled code and wheel columns are read and written."""
+    return os.environ.get(NO_CACHE_ENV, "") in ("", "0")
+
 
 def cache_root() -> Path:
     """The cache root (see the module docstring)."""

@@ -110,9 +110,10 @@ def test_versions_are_the_installed_distributions():
     it falls back to importlib.metadata (pyyaml: its package is 'yaml')."""
     from importlib import metadata
 
-    from railmbs.engines.base import _installed_version, versions
+    from railmbs.engines.base import versions
+    from railmbs.version import installed_version
     v = versions()
     for name in ("llvmlite", "exudyn"):
         assert v[name] == metadata.version(name), name
     assert v["numpy"] == metadata.version("numpy")
-    assert _installed_version("pyyaml") == metadata.version("pyyaml")
+    assert installed_version("pyyaml") == metadata.version("pyyaml")

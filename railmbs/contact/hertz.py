@@ -28,7 +28,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.special import ellipe, ellipk, elliprd
 
 from railmbs.errors import ModelError
 
@@ -91,6 +90,7 @@ def _ratio_of_curvatures(g: np.ndarray) -> np.ndarray:
     symmetric integral, DLMF 19.25.1): no cancellation near the circle.
     """
     g2 = g * g
+    from scipy.special import elliprd    # here: 0.3-1 s to import, unneeded on a cached path
     return elliprd(0.0, g2, 1.0) / elliprd(0.0, 1.0, g2)
 
 
@@ -158,6 +158,7 @@ def _scales(a1: np.ndarray, b1: np.ndarray, e_star: float):
     """g, the elliptic integrals, and the constants of α³ = c_n·N and α² = c_d·δ."""
     g = semi_axis_ratio(a1, b1)
     m = 1.0 - g * g
+    from scipy.special import ellipe, ellipk
     k, e = ellipk(m), ellipe(m)
     d_sum = a1 + b1
     c_n = 3.0 * e / (2.0 * math.pi * e_star * g * g * d_sum)
@@ -233,6 +234,7 @@ def curvatures(a: ArrayLike, b: ArrayLike, normal_force: ArrayLike, shear_modulu
     g2 = (beta / alpha) ** 2
     p0 = 3.0 * n / (2.0 * math.pi * a * b)
     scale = p0 * beta / (3.0 * e_star * alpha ** 2)
+    from scipy.special import elliprd
     d_major = scale * elliprd(0.0, g2, 1.0)
     d_minor = scale * elliprd(0.0, 1.0, g2)
     along_x = a >= b

@@ -20,7 +20,6 @@ from __future__ import annotations
 import importlib
 import platform
 from dataclasses import asdict, dataclass
-from pathlib import Path
 from typing import Callable
 
 import numpy as np
@@ -31,7 +30,7 @@ from railmbs.io.results import Results
 from railmbs.model.model import Model
 from railmbs.track.base import Track
 from railmbs.track.excitation import SpeedProfile
-from railmbs.version import __version__
+from railmbs.version import __version__, installed_version
 
 MAX_SPEED = 150.0
 """m/s (540 km/h): the largest speed a run accepts. The fastest rail vehicles in service
@@ -99,28 +98,6 @@ STARTS = ("static", "nominal")
 """Initial states a run can start from."""
 
 
-def _installed_version(name: str) -> str:
-    """The version of the installed distribution ``name``, from the name of its
-    ``NAME-VERSION.dist-info`` directory beside the package (the wheel format's rule),
-    without importing it or importlib.metadata (20-35 ms to import, of a 0.6 s run);
-    importlib.metadata where there is no such directory (another kind of install)."""
-    from importlib.util import find_spec
-    try:
-        spec = find_spec(name)
-    except (ImportError, ValueError):
-        spec = None
-    if spec is not None and spec.origin:
-        site = Path(spec.origin).resolve().parent.parent
-        found = sorted(site.glob(f"{name}-*.dist-info"))
-        if len(found) == 1:
-            return found[0].name[len(name) + 1:-len(".dist-info")]
-    from importlib import metadata as _metadata
-    try:
-        return _metadata.version(name)
-    except _metadata.PackageNotFoundError:  # pragma: no cover - both are dependencies
-        return "not installed"
-
-
 _VERSIONS: dict[str, str] = {}
 
 
@@ -135,7 +112,7 @@ def versions() -> dict[str, str]:
         _VERSIONS.update({"railmbs": __version__, "python": platform.python_version(),
                           "numpy": np.__version__})
         for name in ("llvmlite", "exudyn"):
-            _VERSIONS[name] = _installed_version(name)
+            _VERSIONS[name] = installed_version(name)
     return dict(_VERSIONS)
 
 

@@ -34,13 +34,16 @@ from typing import Any, Callable
 
 import numpy as np
 
-from railmbs.cachedir import CACHE_ENV, atomic_write, cache_root  # noqa: F401 (CACHE_ENV: re-exported)
+from railmbs.cachedir import (  # noqa: F401 (CACHE_ENV, NO_CACHE_ENV, enabled: re-exported)
+    CACHE_ENV,
+    NO_CACHE_ENV,
+    atomic_write,
+    cache_root,
+    enabled,
+)
 from railmbs.version import __version__
+from railmbs.version import source_digest as version_source_digest
 
-
-NO_CACHE_ENV = "RAILMBS_NO_CACHE"
-"""Environment variable switching the cache off (any value but empty or ``0``); set by
-``--no-cache`` so that a sweep's worker processes inherit it."""
 
 MAGIC = b"railmbs compiled code cache 1\n"
 """First bytes of a cache file (the format's version)."""
@@ -57,11 +60,6 @@ def directory() -> Path:
     return cache_root() / "compiled"
 
 
-def enabled() -> bool:
-    """Whether compiled code is read from and written to the cache."""
-    return os.environ.get(NO_CACHE_ENV, "") in ("", "0")
-
-
 def disable() -> None:
     """Switch the cache off for this process and the processes it starts."""
     os.environ[NO_CACHE_ENV] = "1"
@@ -71,15 +69,11 @@ _SOURCE_DIGEST: str | None = None
 
 
 def source_digest() -> str:
-    """SHA-256 of railmbs' Python source files (names and contents), computed once."""
+    """SHA-256 of railmbs' Python source files (names and contents), computed once
+    (:func:`railmbs.version.source_digest`)."""
     global _SOURCE_DIGEST
     if _SOURCE_DIGEST is None:
-        package = Path(__file__).resolve().parents[1]
-        h = hashlib.sha256()
-        for path in sorted(package.rglob("*.py")):
-            h.update(str(path.relative_to(package)).encode() + b"\0")
-            h.update(path.read_bytes() + b"\0")
-        _SOURCE_DIGEST = h.hexdigest()
+        _SOURCE_DIGEST = version_source_digest()
     return _SOURCE_DIGEST
 
 

@@ -268,8 +268,11 @@ class ProfileContactLaw(ForceLaw):
         key = float(side)
         made = self.__dict__.setdefault("_made", {})
         if key not in made:
-            made[key] = wheel_columns(self.table, key, self.shear_modulus, self.poisson,
-                                      self.wheel_radius)
+            from railmbs.model.columncache import cached_columns
+            made[key] = cached_columns(
+                self.table, key, self.shear_modulus, self.poisson, self.wheel_radius,
+                lambda: wheel_columns(self.table, key, self.shear_modulus, self.poisson,
+                                      self.wheel_radius))
         return made[key]
 
     def fingerprint(self, side: float) -> list:
