@@ -75,7 +75,24 @@ def test_bench_quick(tmp_path):
         assert rows[1]["dof"] == 2 * rows[0]["dof"]
         assert rows[1]["links"] == 2 * rows[0]["links"] + 2
         assert _positive(rep["scaling"]["engines"][name]["ratio"])
-    assert len(rep["target_results"]) == 10
+    assert len(rep["target_results"]) == 13
+    # profile contact (issue 23, validation/bench_profiles.py): the implicit run, the command
+    # end to end with each solver, the cost of one contact evaluation
+    prof = rep["profiles"]
+    assert prof["vehicle"] == "vehicles/gondola_loaded_profiles.yaml"
+    imp = prof["implicit"]
+    assert all("error" not in r for r in imp["runs"]), imp["runs"]
+    for key in ("wall_s", "cpu_s", "integration_s", "real_time_factor_integration",
+                "compile_s", "us_per_step", "newton_per_step"):
+        assert _positive(imp[key]), (key, imp)
+    for solver in ("default", "implicit"):
+        s = prof["simulate"][solver]
+        assert _positive(s["wall_s"]) and _positive(s["cpu_s"]), s
+    ce = prof["contact_evaluation"]
+    assert ce["wheels"] == 8
+    assert 0.0 < ce["us_per_wheel_at_most"] and _positive(ce["paper"]["us_per_evaluation"])
+    assert [t["target"].startswith("profile contact:") for t in rep["target_results"]][-3:] \
+        == [True] * 3
     # Exudyn's train rows carry its Newton counts (deterministic, unlike the times)
     for r in rep["scaling"]["engines"]["exudyn-symbolic"]["rows"]:
         assert r["newton"]["newton_iterations"] >= r["newton"]["steps"] >= 1, r

@@ -569,6 +569,12 @@ def main(argv: list[str] | None = None) -> int:
         (f"peak memory of the {biggest['cars'] if biggest else '?'}-car train, implicit (GiB)",
          biggest["peak_rss_mib"] / 1024.0 if biggest else None, "<", 1.0, ""),
     ]
+    # profile contact (issue 23): validation/bench_profiles.py
+    from bench_profiles import describe as describe_profiles
+    from bench_profiles import profile_section, profile_targets
+    report["profiles"] = profile_section(duration, repeats, quick)
+    print("\n".join(describe_profiles(report["profiles"])), flush=True)
+    targets += profile_targets(report["profiles"])
     report["target_results"] = []
     for what, value, op, goal, _ in targets:
         met = None if value is None else (value >= goal if op == ">=" else

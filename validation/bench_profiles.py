@@ -1,0 +1,304 @@
+#!/usr/bin/env python3
+"""Benchmark of profile contact (issue 23): the loaded gondola on its wheel and rail
+profiles (``vehicles/gondola_loaded_profiles.yaml``), 10 s at 20 m/s on ORE B176 low.
+
+Part of ``validation/bench.py`` (its ``profiles`` section and three of its targets), and
+runnable alone, merging into an existing report::
+
+    python3 validation/bench_profiles.py [--quick] [--repeats N] [--json validation/report/bench.json]
+
+Figures:
+
+* ``implicit``: the equations engine's generalized-α (``--solver implicit``) at its
+  default step, in a fresh process per run, compiled code not cached (its compilation is
+  timed too); "steps alone" is the integrator's own time (statics and compilation apart):
+  target ≥ 50× real time. A run that fails part-way is reported with where and why.
+* ``simulate``: ``railmbs simulate`` of the case as a command, end to end (imports, loading
+  the profiles and contact tables, compiled code and contact tables from their caches, run
+  and writing), with Python's bytecode cache warm, for the default solver and for
+  ``--solver implicit``: target ≤ 2 s. Wall and CPU (user + system) are both given: on a
+  shared machine the wall time says more about the other users than about railmbs.
+* ``contact_evaluation``: the cost of one evaluation of one wheel's profile contact
+  (table lookups, Hertz, creepages, creep law, forces into body axes) in the compiled
+  equations. Measured as the whole equations' evaluation over a batch of states (their
+  ``rows`` function: no Python between evaluations) of the profile gondola, against the
+  same gondola with the paper's constant-conicity link (``gondola_loaded.yaml``), both
+  divided by the number of wheels: the profile link's cost per wheel is at most the first
+  and about the difference more than the paper's link.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+os.environ.setdefault("EXUDYN_SUPPRESS_UI_WINDOW_OPEN", "1")
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+VEHICLE = ROOT / "vehicles" / "gondola_loaded_profiles.yaml"
+PAPER_VEHICLE = ROOT / "vehicles" / "gondola_loaded.yaml"
+"""The same gondola with the paper's constant-conicity wheel-rail link."""
+TRACK = ROOT / "vehicles" / "tracks" / "ore_b176_low_1520.yaml"
+SPEED = 20.0
+"""m/s"""
+TARGETS = {"profile_implicit_rtf_integration": 50.0, "profile_simulate_end_to_end_s": 2.0}
+BATCH = 2000
+"""States per timed batch of the contact-evaluation cost."""
+
+
+def _cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime
+
+
+def worker(spec: dict) -> dict:
+    """One run (``kind`` "run") or the contact-evaluation cost ("contact") in this
+    fresh process."""
+    import railmbs
+    from railmbs import RunSettings, load_track, simulate
+    from railmbs.errors import RunFailedError
+
+    t0, c0 = time.perf_counter(), _cpu()
+    model = railmbs.load(VEHICLE)
+    track = load_track(TRACK)
+    out: dict = {"load_wall_s": time.perf_counter() - t0, "load_cpu_s": _cpu() - c0}
+    if spec["kind"] == "contact":
+        out.update(contact_cost(model, railmbs.load(PAPER_VEHICLE), track))
+        return out
+    settings = RunSettings(spec["duration"], spec["dt"], 1e-3, SPEED, "equations",
+                           solver="implicit")
+    t0, c0 = time.perf_counter(), _cpu()
+    try:
+        res = simulate(model, settings, track)
+        meta = res.metadata
+    except RunFailedError as exc:
+        meta = exc.results.metadata if exc.results is not None else {}
+        out["failed"] = str(exc)
+        out["reached_s"] = (float(exc.results.time[-1]) if exc.results is not None
+                            else 0.0)
+    out.update(wall_s=time.perf_counter() - t0, cpu_s=_cpu() - c0,
+               implicit=meta.get("implicit"))
+    return out
+
+
+def contact_cost(model, paper, track) -> dict:
+    """µs per evaluation of the compiled equations of ``model`` and ``paper`` over a batch
+    of states near their statics, and per wheel."""
+    import numpy as np
+
+    from railmbs.engines.compiled import compiled
+    from railmbs.engines.equations import Equations
+    from railmbs.engines.integrate import static_equilibrium
+
+    rng = np.random.default_rng(1)
+    out = {}
+    for name, m in (("profiles", model), ("paper", paper)):
+        eq = Equations(m, SPEED, track)
+        ce = compiled(eq)
+        q0 = static_equilibrium(eq).q
+        # states about statics: wheelsets displaced up to ±3 mm, moving up to ±0.1 m/s
+        q = q0 + rng.uniform(-3e-3, 3e-3, (BATCH, eq.n_dof))
+        qd = rng.uniform(-0.1, 0.1, (BATCH, eq.n_dof))
+        times = np.linspace(0.0, 1.0, BATCH)
+        best = float("inf")
+        for _ in range(7):
+            t0 = time.perf_counter()
+            ce.outputs(times, q, qd)
+            best = min(best, time.perf_counter() - t0)
+        wheels = sum(1 for link in m.links if link.law.kind == "profile_contact") \
+            if name == "profiles" else None
+        out[name] = {"us_per_evaluation": best / BATCH * 1e6, "links": len(m.links),
+                     "channels": eq.n_channels, "dof": eq.n_dof, "profile_links": wheels}
+    wheels = out["profiles"]["profile_links"]
+    out["wheels"] = wheels
+    out["us_per_wheel_at_most"] = out["profiles"]["us_per_evaluation"] / wheels
+    out["us_per_wheel_more_than_paper"] = (out["profiles"]["us_per_evaluation"]
+                                           - out["paper"]["us_per_evaluation"]) / wheels
+    return out
+
+
+def run_worker(spec: dict) -> dict:
+    """A worker in a fresh process (the compiled-code cache off: compilation timed)."""
+    cmd = [sys.executable, str(Path(__file__).resolve()), "--worker", json.dumps(spec)]
+    p = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT,
+                       env=dict(os.environ, RAILMBS_NO_CACHE="1"))
+    if p.returncode != 0:
+        return {"error": (p.stderr.strip().splitlines() or ["?"])[-1]}
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def _timed(cmd: list[str], env: dict) -> tuple[subprocess.CompletedProcess, float, float]:
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, env=env)
+    wall = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return p, wall, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+
+
+def simulate_command(duration: float, repeats: int, solver: str | None) -> dict:
+    """``railmbs simulate`` of the case end to end: a first invocation (compiling, and
+    writing Python's bytecode cache), then ``repeats`` timed ones."""
+    with tempfile.TemporaryDirectory(prefix="railmbs_bench_profiles_") as d:
+        cmd = [sys.executable, "-m", "railmbs.cli", "simulate", str(VEHICLE.relative_to(ROOT)),
+               "--track", str(TRACK.relative_to(ROOT)), "--speed", f"{SPEED:g}", "--duration",
+               f"{duration:g}"] + (["--solver", solver] if solver else [])
+        env = {k: v for k, v in os.environ.items()
+               if k not in ("PYTHONDONTWRITEBYTECODE", "RAILMBS_NO_CACHE")}
+        env["PYTHONPATH"] = str(ROOT)
+        env["RAILMBS_CACHE_DIR"] = os.path.join(d, "cache")
+        env["PYTHONPYCACHEPREFIX"] = os.path.join(d, "pycache")
+        walls, cpus, first = [], [], None
+        for i in range(repeats + 1):
+            p, wall, cpu = _timed(cmd + ["--out", os.path.join(d, f"run{i}")], env)
+            if p.returncode != 0:
+                return {"command": " ".join(["railmbs"] + cmd[3:] + ["--out", "DIR"]),
+                        "error": (p.stderr.strip().splitlines() or ["?"])[-1]}
+            if i == 0:
+                first = wall
+            else:
+                walls.append(wall)
+                cpus.append(cpu)
+        return {"command": " ".join(["railmbs"] + cmd[3:] + ["--out", "DIR"]),
+                "wall_s": statistics.median(walls), "wall_all_s": walls,
+                "cpu_s": statistics.median(cpus), "cpu_all_s": cpus, "first_wall_s": first,
+                "load_average": list(os.getloadavg())}
+
+
+def profile_section(duration: float, repeats: int, quick: bool = False) -> dict:
+    """The ``profiles`` section of bench.json."""
+    from railmbs.engines.equations_engine import IMPLICIT_DT
+
+    sec: dict = {"vehicle": str(VEHICLE.relative_to(ROOT)), "track": str(TRACK.relative_to(ROOT)),
+                 "speed_m_s": SPEED, "duration_s": duration, "implicit_dt_s": IMPLICIT_DT,
+                 "load_average_at_start": list(os.getloadavg()), "targets": TARGETS}
+    runs = [run_worker({"kind": "run", "duration": duration, "dt": IMPLICIT_DT})
+            for _ in range(repeats)]
+    ok = [r for r in runs if "error" not in r]
+    imp = [r["implicit"] for r in ok if r.get("implicit")]
+    entry: dict = {"runs": runs}
+    if ok:
+        entry.update(wall_s=statistics.median(r["wall_s"] for r in ok),
+                     cpu_s=statistics.median(r["cpu_s"] for r in ok),
+                     load_cpu_s=statistics.median(r["load_cpu_s"] for r in ok))
+        failed = [r for r in ok if "failed" in r]
+        if failed:
+            entry["failed"] = failed[0]["failed"]
+            entry["reached_s"] = failed[0]["reached_s"]
+    if imp:
+        steps = statistics.median(i["integration_wall_s"] for i in imp)
+        entry.update(integration_s=steps, real_time_factor_integration=duration / steps,
+                     compile_s=statistics.median(i["compile_wall_s"] for i in imp),
+                     newton_per_step=imp[0]["newton_iterations_per_step"],
+                     jacobians_per_step=imp[0]["jacobian_updates_per_step"],
+                     us_per_step=steps / imp[0]["steps"] * 1e6)
+    sec["implicit"] = entry
+    sec["simulate"] = {"default": simulate_command(duration, repeats, None),
+                       "implicit": simulate_command(duration, repeats, "implicit")}
+    sec["contact_evaluation"] = run_worker({"kind": "contact"})
+    sec["load_average_at_end"] = list(os.getloadavg())
+    return sec
+
+
+def profile_targets(sec: dict) -> list[tuple[str, float | None, str, float, str]]:
+    """bench.py's target rows of the section (what, value, op, goal, unit)."""
+    sim = sec["simulate"]
+    best = min((s["wall_s"] for s in sim.values() if "wall_s" in s), default=None)
+    return [
+        ("profile contact: implicit equations real-time factor, steps alone (issue 23)",
+         sec["implicit"].get("real_time_factor_integration")
+         if "failed" not in sec["implicit"] else None, ">=", 50.0, "x"),
+        ("profile contact: railmbs simulate end to end, default solver (s; issue 23)",
+         sim["default"].get("wall_s"), "<=", 2.0, ""),
+        ("profile contact: railmbs simulate end to end, --solver implicit (s; issue 23)",
+         sim["implicit"].get("wall_s") if best is not None else None, "<=", 2.0, ""),
+    ]
+
+
+def describe(sec: dict) -> list[str]:
+    """Lines of text of the section."""
+    lines = [f"profile contact: {sec['vehicle']} at {sec['speed_m_s']:g} m/s on {sec['track']}, "
+             f"{sec['duration_s']:g} s"]
+    e = sec["implicit"]
+    if "wall_s" not in e:
+        lines.append(f"  implicit: FAILED {[r.get('error') for r in e['runs']]}")
+    else:
+        lines.append(
+            f"  implicit at {sec['implicit_dt_s']:g} s: simulate() {e['wall_s']:.2f} s wall, "
+            f"{e['cpu_s']:.2f} s CPU (median of {len(e['runs'])}; loading the vehicle "
+            f"{e['load_cpu_s']:.2f} s CPU apart)" +
+            (f"; steps alone {e['integration_s']:.3f} s "
+             f"({e['real_time_factor_integration']:.0f}x real time, {e['us_per_step']:.1f} µs "
+             f"per step, {e['newton_per_step']:.2f} Newton iterations and "
+             f"{e['jacobians_per_step']:.4f} Jacobians per step), compilation "
+             f"{e['compile_s']:.2f} s" if "integration_s" in e else "") +
+            (f"; FAILED at {e['reached_s']:g} s: {e['failed']}" if "failed" in e else ""))
+    for name, s in sec["simulate"].items():
+        lines.append(f"  end to end, {name} solver: {s['command']}: " + (
+            f"{s['wall_s']:.2f} s wall, {s['cpu_s']:.2f} s CPU (median of "
+            f"{len(s['wall_all_s'])}; first, compiling {s['first_wall_s']:.2f} s; load "
+            f"{s['load_average']})" if "wall_s" in s else f"FAILED: {s['error']}"))
+    c = sec["contact_evaluation"]
+    if "error" in c:
+        lines.append(f"  contact evaluation: FAILED {c['error']}")
+    else:
+        lines.append(
+            f"  one evaluation of the compiled equations: profile gondola "
+            f"{c['profiles']['us_per_evaluation']:.2f} µs ({c['wheels']} profile contacts, "
+            f"{c['profiles']['links']} links), paper gondola "
+            f"{c['paper']['us_per_evaluation']:.2f} µs ({c['paper']['links']} links); one "
+            f"wheel's profile contact: at most {c['us_per_wheel_at_most']:.3f} µs, "
+            f"{c['us_per_wheel_more_than_paper']:.3f} µs more than the paper's link")
+    return lines
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--quick", action="store_true", help="0.5 s simulated, 1 repeat")
+    ap.add_argument("--repeats", type=int, default=None, help="runs per figure (default 3)")
+    ap.add_argument("--duration", type=float, default=None, help="simulated time (s)")
+    ap.add_argument("--json", type=str, default=None,
+                    help="merge the section and its targets into this bench.json")
+    ap.add_argument("--worker", type=str, default=None, help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    if args.worker:
+        print(json.dumps(worker(json.loads(args.worker))))
+        return 0
+    duration = args.duration or (0.5 if args.quick else 10.0)
+    repeats = args.repeats or (1 if args.quick else 3)
+    sec = profile_section(duration, repeats, args.quick)
+    print("\n".join(describe(sec)))
+    rows = profile_targets(sec)
+    for what, value, op, goal, _ in rows:
+        met = None if value is None else (value >= goal if op == ">=" else value <= goal)
+        print(f"| {what} | {'—' if value is None else format(value, '.3g')} | {op} {goal} | "
+              f"{'n/a' if met is None else 'met' if met else 'NOT met'} |")
+    if args.json:
+        path = Path(args.json)
+        report = json.loads(path.read_text()) if path.is_file() else {}
+        report["profiles"] = sec
+        keep = [t for t in report.get("target_results", [])
+                if not t["target"].startswith("profile contact:")]
+        report["target_results"] = keep + [
+            {"target": what, "value": value, "goal": f"{op} {goal}",
+             "met": None if value is None else (value >= goal if op == ">=" else value <= goal)}
+            for what, value, op, goal, _ in rows]
+        path.write_text(json.dumps(report, indent=2, default=str))
+        print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
