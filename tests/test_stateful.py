@@ -33,15 +33,16 @@ MASS = 100.0
 K_STICK = 1.0e6
 C_STICK = 2.0 * 0.1 * math.sqrt(K_STICK * MASS)      # ζ = 0.1 in stick
 HEAVY = 1.0e9        # kg: a body the link barely moves (Δ is then read from the outputs)
-LONG = {"compiled": 100.0, "exudyn": 10.0}
+LONG = {"compiled": 100.0, "implicit": 100.0, "exudyn": 10.0}
 """s, the held cases: Exudyn's Python user functions (which read its ODE1 coordinates)
 cost ~1.4 ms a step, so its run is 10 s, the equations' 100 s."""
-TRACK_SAMPLING = {"compiled": 1e-9, "exudyn": 1e-9}
+TRACK_SAMPLING = {"compiled": 1e-9, "implicit": 1e-9, "exudyn": 1e-9}
 """m: the equations take the track input at every RK4 stage; Exudyn once a step (at
 its middle for RK44), an error of order (Ω·dt)²·k_f·a/k_s (~1e-8 m at Ω = 2π, dt 1 ms)."""
 
-EQUATION_ENGINES = ["compiled", "exudyn"]
-"""Engines of the exact-solution cases (the equations compiled, Exudyn); numpy (the reference, ~0.7 ms an evaluation)
+EQUATION_ENGINES = ["compiled", "implicit", "exudyn"]
+"""Engines of the exact-solution cases (the equations compiled with RK4 and with the
+implicit generalized-α, Exudyn); numpy (the reference, ~0.7 ms an evaluation)
 runs every case's first 50 ms against the compiled code instead
 (:func:`test_valid_numpy_reference_matches_compiled`)."""
 
@@ -65,9 +66,9 @@ class Drive(Track):
 def run(model, duration, dt, every, engine, track=None, speed=1.0, start="nominal"):
     """Results of a run of the model (one body, its coordinate z) in an engine: the
     equations by compiled RK4, Exudyn by RK44 (its ODE1 coordinates)."""
-    solver = "rk4" if engine == "compiled" else "rk44"
+    solver = {"compiled": "rk4", "implicit": "implicit", "exudyn": "rk44"}[engine]
     settings = RunSettings(duration=duration, dt=dt, output_interval=every * dt, speed=speed,
-                           engine="equations" if engine == "compiled" else "exudyn",
+                           engine="exudyn" if engine == "exudyn" else "equations",
                            solver=solver, start=start)
     return simulate(model, settings, track)
 
@@ -183,6 +184,29 @@ def test_valid_stick_slip_oscillator_on_belt(engine):
     #   x = T/k + v_r/ω·sin(ω·τ),   v_r = v_b/(1 + k/k_s)
     # never sticking again (x' <= v_r < v_b): exact once the stuck transient (ζ = 0.4
     # at sqrt(k_s/m)) has died out.
+    #
+    # RK4 (4th order) and Exudyn's RK44: peaks sampled every 1 ms, within
+    # (ω·1e-3)²/8·v_r/ω = 1.2e-8 m of the crest. The implicit generalized-α is second
+    # order and damps (ρ∞ = 0.8, a loss third order in ω·h a cycle, over ten cycles
+    # of sliding): its error of the amplitude falls faster than 4× a halved step
+    # (test_stateful_implicit.py, 1e-5 m at 1 ms); bound 2e-3 of v_r/ω = 2e-5 m.
+    x_err, v_err = BELT_TOLERANCE[engine]
+    t, (q, qd), (x_max, x_min, vr) = belt_run(1e-3, engine)
+    late = t > t[-1] - 2.0 * math.pi / BELT_OMEGA
+    assert q[late].max() == pytest.approx(x_max, abs=x_err)
+    assert q[late].min() == pytest.approx(x_min, abs=x_err)
+    assert qd[late].max() == pytest.approx(vr, rel=v_err)
+
+
+BELT_OMEGA = math.sqrt(1.0e4 / MASS)
+"""rad/s: ω of the belt case's sliding (k = 1e4 N/m)."""
+BELT_TOLERANCE = {"compiled": (2e-8, 1e-6), "exudyn": (2e-8, 1e-6), "implicit": (2e-5, 2e-3)}
+"""(m, -): the belt case's peaks of x and of x' (see the test)."""
+
+
+def belt_run(dt, engine):
+    """The belt case of :func:`test_valid_stick_slip_oscillator_on_belt` over 6 s at dt,
+    output every 1 ms: times, (x, x'), and the exact (x_max, x_min, v_r) of its ellipse."""
     k, vb, big_t = 1.0e4, 0.1, 500.0
     m = Model("belt", gravity=0.0)
     m.add_body(Body("mass", "generic", MASS, free=["z"]))
@@ -190,17 +214,9 @@ def test_valid_stick_slip_oscillator_on_belt(engine):
     m.add_link(Link("belt", "ground", "mass", "z",
                     StickSlipLaw(1.0, K_STICK, normal_force=big_t, stick_damping=4.0 * C_STICK),
                     track_input="vertical_left"))
-    duration = 6.0
-    res = run(m, duration, 1e-3, 1, engine, Drive(b=vb))
-    t, (q, qd) = res.time, z_of(res)
-    om = math.sqrt(k / MASS)
-    late = t > duration - 2.0 * math.pi / om
-    x = q[late]
+    res = run(m, 6.0, dt, max(1, int(round(1e-3 / dt))), engine, Drive(b=vb))
     vr = vb / (1.0 + k / K_STICK)
-    # peaks sampled every 1 ms: within (ω·1e-3)²/8·v_r/ω = 1.2e-8 m of the crest
-    assert x.max() == pytest.approx(big_t / k + vr / om, abs=2e-8)
-    assert x.min() == pytest.approx(big_t / k - vr / om, abs=2e-8)
-    assert qd[late].max() == pytest.approx(vr, rel=1e-6)
+    return res.time, z_of(res), (big_t / k + vr / BELT_OMEGA, big_t / k - vr / BELT_OMEGA, vr)
 
 
 # --------------------------------------------------------- the Maxwell damper
@@ -210,11 +226,22 @@ def test_valid_maxwell_complex_stiffness(engine):
     # steady state (the transient decays as e^(−k_s/c·t) = e^(−100 t)) the force and Δ
     # at Ω give the complex stiffness F/D = k_s·iΩc/(k_s + iΩc), whatever the body does
     # (the system is linear).
+    #
+    # RK4, RK44: to 1e-6. The implicit generalized-α integrates the state z to second
+    # order: the relative error of the stiffness is about (Ω·h)²/12 (a trapezoidal
+    # rule's phase error), 3.3e-6 at h = 1e-4 s; bound (Ω·h)²/8 = 4.9e-6.
+    om = 2.0 * math.pi * 10.0
+    bound = (om * 1e-4) ** 2 / 8.0 if engine == "implicit" else 1e-6
+    assert maxwell_error(1e-4, engine) < bound
+
+
+def maxwell_error(dt, engine):
+    """|F/D − k_s·iΩc/(k_s + iΩc)| / |k_s·iΩc/(k_s + iΩc)| of the Maxwell case run at dt."""
     law = MaxwellLaw(1.0e6, 1.0e4)
     m = Model("maxwell", gravity=0.0)
     m.add_body(Body("block", "generic", HEAVY, free=["z"]))
     m.add_link(Link("damper", "ground", "block", "z", law, track_input="vertical_left"))
-    res = run(m, 0.5, 1e-4, 1, engine, Drive(0.01, 0.1))
+    res = run(m, 0.5, dt, 1, engine, Drive(0.01, 0.1))
     t = res.time
     om = 2.0 * math.pi * 10.0
     late = t >= 0.3 - 1e-12
@@ -225,7 +252,7 @@ def test_valid_maxwell_complex_stiffness(engine):
         return complex(a, b)          # x = Im(phasor·e^(iΩt)) with phasor = a + i·b
     ratio = phasor(res.link_force("damper")[late]) / phasor(res.link_deformation("damper")[late])
     exact = law.complex_stiffness(om)
-    assert abs(ratio - exact) / abs(exact) < 1e-6
+    return abs(ratio - exact) / abs(exact)
 
 
 # ------------------------------------------------------------ bad parameters
@@ -438,13 +465,6 @@ def test_invalid_generalized_alpha_with_internal_states():
                                                  solver="generalized-alpha", start="nominal"))
 
 
-def test_invalid_implicit_equations_with_internal_states():
-    with pytest.raises(ModelError, match="implicit solver of the equations engine does not "
-                                         "carry them yet"):
-        simulate(held_model(4000.0), RunSettings(duration=0.01, dt=1e-3, solver="implicit",
-                                                 start="nominal"))
-
-
 # ------------------------------------------------- statics and linearisation
 def test_valid_statics_relaxes_maxwell_and_keeps_friction_stuck():
     # loaded from the unloaded state: the stick element (T = 2000 N > the 981 N it
@@ -526,10 +546,16 @@ def test_valid_friction_circle_never_exceeded(engine):
     assert size.max() <= big_t * (1.0 + 1e-12)
     late = res.time > 0.5
     np.testing.assert_allclose(size[late], big_t, rtol=1e-6)
-    # Δ = −u (the body barely moves) runs on the circle of centre (A, 0): so does the slip
+    # Δ = −u (the body barely moves) runs on the circle of centre (A, 0): so does the slip,
+    # of radius sqrt(A² − s²), s = |Δ − z| the elastic strain, T/k_s passed by at most what
+    # one step adds at the onset of slip (c_s = 0: then it is held), A·Ω·dt (1.3 % of
+    # T/k_s at Ω = 4π/s, dt = 1e-4 s; RK4 passes it by 0.3 %, generalized-α by 1.1 %)
+    strain = np.hypot(res.link_deformation("wedge_y") - res.state("wedge_y.slip"),
+                      res.link_deformation("wedge_z") - res.state("wedge_z.slip"))[late]
+    assert big_t / K_STICK * (1.0 - 1e-9) <= strain.min()
+    assert strain.max() <= big_t / K_STICK + amp * 4.0 * math.pi * 1e-4
     radius = np.hypot(res.state("wedge_y.slip") - amp, res.state("wedge_y.partner_slip"))
-    np.testing.assert_allclose(radius[late], math.sqrt(amp ** 2 - (big_t / K_STICK) ** 2),
-                               rtol=1e-4)
+    np.testing.assert_allclose(radius[late], np.sqrt(amp ** 2 - strain ** 2), rtol=1e-4)
     # the two copies of the element agree
     np.testing.assert_allclose(res.state("wedge_z.slip"), res.state("wedge_y.partner_slip"),
                                rtol=0, atol=1e-12)

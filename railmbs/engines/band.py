@@ -36,13 +36,14 @@ class BandLayout:
     Attributes
     ----------
     perm : ndarray of int (n,)
-        Row/column k of the renumbered S is coordinate perm[k].
+        Row/column k of the renumbered S is unknown perm[k] (n: the coordinates, then
+        the laws' internal states).
     kl, ku : int
         Lower and upper bandwidth of the renumbered S.
     pos : ndarray of int (nnz,)
         Band index of each Jacobian entry (:class:`~railmbs.engines.compiled.JacobianPattern`).
     velocity : ndarray of float (nnz,)
-        1 for an entry of ∂f/∂q', 0 for ∂f/∂q.
+        1 for an entry of ∂f/∂q' or ∂f/∂z, 0 for ∂f/∂q.
     diagonal : ndarray of int (n,)
         Band index of the diagonal entry of coordinate i.
     first : ndarray of int (n,)
@@ -95,22 +96,31 @@ def reverse_cuthill_mckee(adjacency: list[set[int]]) -> np.ndarray:
     return np.array(order[::-1], dtype=np.int64)
 
 
-def band_layout(rows: np.ndarray, cols: np.ndarray, n: int) -> BandLayout:
+def band_layout(rows: np.ndarray, cols: np.ndarray, n: int, n_states: int = 0) -> BandLayout:
     """The band of S for a Jacobian pattern.
+
+    The unknowns of S are the accelerations of the n coordinates, then the rates z'
+    of the laws' n_states internal states (row and column n + k; z is integrated as
+    q' is, so a column of ∂/∂z is a "velocity" column of unknown n + k).
 
     Parameters
     ----------
     rows, cols : ndarray of int (nnz,)
         The entries of the Jacobian (:class:`~railmbs.engines.compiled.JacobianPattern`):
-        row, and column below n for ∂/∂q, n and above for ∂/∂q'.
+        row (n + k for z'_k), and column below n for ∂/∂q, n … 2n − 1 for ∂/∂q',
+        2n + k for ∂/∂z_k.
     n : int
         Free coordinates.
+    n_states : int
+        Internal states.
 
     Returns
     -------
     BandLayout
     """
-    c = cols % n
+    c = np.where(cols < n, cols, cols - n)          # the unknown of each column
+    velocity = (cols >= n).astype(float)
+    n = n + n_states
     adjacency: list[set[int]] = [set() for _ in range(n)]
     for i, j in zip(rows.tolist(), c.tolist()):
         if i != j:
@@ -127,7 +137,7 @@ def band_layout(rows: np.ndarray, cols: np.ndarray, n: int) -> BandLayout:
     diagonal = where * width + kl
     first = np.arange(n, dtype=np.int64)
     np.minimum.at(first, np.concatenate([pi, pj]), np.concatenate([pj, pi]))
-    return BandLayout(perm, kl, ku, pos.astype(np.int64), (cols >= n).astype(float),
+    return BandLayout(perm, kl, ku, pos.astype(np.int64), velocity,
                       diagonal.astype(np.int64), first)
 
 
@@ -231,8 +241,8 @@ over the envelope: loaded gondola 1312 entries against 2382 in the envelope, a t
 loops (its code would be long to compile)."""
 
 
-def factor_structure(layout: BandLayout, rows: np.ndarray, cols: np.ndarray, n: int
-                     ) -> list[list[int]]:
+def factor_structure(layout: BandLayout, rows: np.ndarray, cols: np.ndarray, n: int,
+                     n_states: int = 0) -> list[list[int]]:
     """The columns of every row of L + U (renumbered, diagonal excluded) of S's LU
     without pivoting: the pattern and its fill (symbolic elimination, bit sets).
 
@@ -242,12 +252,14 @@ def factor_structure(layout: BandLayout, rows: np.ndarray, cols: np.ndarray, n: 
         The renumbering.
     rows, cols : ndarray of int (nnz,)
         The Jacobian's entries, as for :func:`band_layout`.
-    n : int
-        Free coordinates."""
+    n, n_states : int
+        Free coordinates, internal states."""
+    unknown = np.where(cols < n, cols, cols - n)
+    n = n + n_states
     where = np.empty(n, dtype=np.int64)
     where[layout.perm] = np.arange(n)
     struct = [0] * n
-    for i, j in zip(where[rows].tolist(), where[cols % n].tolist()):
+    for i, j in zip(where[rows].tolist(), where[unknown].tolist()):
         struct[i] |= 1 << j
         struct[j] |= 1 << i
     for k in range(n):

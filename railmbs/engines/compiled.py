@@ -96,8 +96,10 @@ class JacobianPattern:
     Attributes
     ----------
     rows, cols : ndarray of int (nnz,)
-        Entry k of the ``jac`` array is ∂gen[rows[k]]/∂x[cols[k]], x = [q, q'] (cols
-        below n_dof: ∂/∂q, else ∂/∂q'); the entries structurally nonzero.
+        Entry k of the ``jac`` array is ∂gen[rows[k]]/∂x[cols[k]], x = [q, q', z] (cols
+        below n_dof: ∂/∂q, below 2·n_dof: ∂/∂q', else ∂/∂z of the laws' internal
+        states); rows below n_dof are the generalized forces, n_dof + k the rate z'_k
+        of internal state k; the entries structurally nonzero.
     n_scratch : int
         Doubles of the ``dforce`` scratch array (the channels' force partials, passed
         from the channel chunks to the generalized-force chunks).
@@ -122,17 +124,13 @@ def _chunks(eq: Equations, derivatives: bool = False
     partials in ``dforce`` and those of the generalized forces in ``jac`` at the
     :class:`JacobianPattern` returned."""
     nb, n = eq.n_bodies, eq.n_dof
-    if derivatives and eq.n_states:
-        raise ModelError(
-            f"model {eq.model.name!r} has links with internal states "
-            f"({', '.join(eq.state_names[:3])}{', ...' if eq.n_states > 3 else ''}); the "
-            "implicit solver of the equations engine does not carry them yet: use "
-            "--solver rk4")
     qmap = -np.ones((nb + 1, 6), dtype=int)           # ground row last: never free
     qmap[:nb][eq.free_mask] = np.arange(n)
     chunks: list[_Chunk] = [_Chunk()]
     ops = DUAL_OPS if derivatives else IR_OPS
     force_partials: dict[int, dict[int, int]] = {}    # channel -> direction -> scratch slot
+    rows: list[int] = []                              # the Jacobian's entries (JacobianPattern)
+    cols: list[int] = []
     scratch = [0]
 
     def chunk() -> _Chunk:
@@ -225,6 +223,11 @@ def _chunks(eq: Equations, derivatives: bool = False
             store(fn, int(c), d, r, f)
             for k, x in zip(g.states[j], rates):
                 fn.store("gen", n + int(k), value(x))
+                if derivatives:                      # row n + k: ∂z'_k/∂(q, q', z)
+                    for col, dx in sorted(partials(x).items()):
+                        fn.store("jac", len(rows), dx)
+                        rows.append(n + int(k))
+                        cols.append(col)
 
     for g in eq.groups:
         general(g)
@@ -289,8 +292,6 @@ def _chunks(eq: Equations, derivatives: bool = False
                     terms[qmap[b, k]].append((c, sign, b, None))
     weight = eq.weight[eq.free_mask]
     dof_of = np.argwhere(eq.free_mask)          # (body, coordinate) of each free coordinate
-    rows: list[int] = []
-    cols: list[int] = []
     for i in range(n):
         fn = chunk()
         total: Any = float(weight[i])
@@ -361,8 +362,8 @@ def module_ir(eq: Equations, jacobian: bool = False
         text += _sequence("jacobian", "dpart", JACOBIAN_ARGUMENTS, dchunks, "#1 ")
         chunks = chunks + dchunks
         text += implicit_ir(eq.n_dof, eq.n_channels,
-                            band_layout(pattern.rows, pattern.cols, eq.n_dof),
-                            pattern.rows, pattern.cols)
+                            band_layout(pattern.rows, pattern.cols, eq.n_dof, eq.n_states),
+                            pattern.rows, pattern.cols, eq.n_states)
     text += module_constants(chunks)
     return "\n".join(text + ["attributes #0 = { noinline }",
                              "attributes #1 = { noinline optnone }", ""]), pattern
@@ -423,7 +424,8 @@ class CompiledEquations:
         self.functions = self._compiled.functions
         self._function = self._compiled.functions["equations"]
         self.band = (None if self.pattern is None else
-                     band_layout(self.pattern.rows, self.pattern.cols, eq.n_dof))
+                     band_layout(self.pattern.rows, self.pattern.cols, eq.n_dof,
+                                 eq.n_states))
         n, nc, nz = eq.n_dof, eq.n_channels, eq.n_states
         # buffers of the single-state calls (their addresses taken once): the state
         # [q, q', z], one element at least of track inputs (an empty array may have no
@@ -484,7 +486,8 @@ class CompiledEquations:
         return self._work[: self.eq.n_dof + self.eq.n_states]     # gen, then z'
 
     def jacobian(self, t: float, q: np.ndarray, qd: np.ndarray, friction: bool = True,
-                 creep: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                 creep: bool = True, z: np.ndarray | None = None, states: bool = False
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The generalized forces and their exact partial derivatives at one state (at the
         speed V(t) of the equations' speed profile, if they have one, as
         :meth:`generalized_forces`).
@@ -495,6 +498,11 @@ class CompiledEquations:
         q, qd : ndarray (n_dof,), m, rad and m/s, rad/s
         friction, creep : bool
             As in :meth:`generalized_forces`.
+        z : ndarray (n_states,), optional
+            The laws' internal states (default zero).
+        states : bool
+            Return the system with the internal states: F = [gen, z'] (N = n_dof +
+            n_states rows), ∂F/∂q (N × n_dof) and ∂F/∂w (N × N), w = [q', z].
 
         Returns
         -------
@@ -506,8 +514,8 @@ class CompiledEquations:
         if self.pattern is None:
             raise ValueError("these compiled equations were made without their Jacobian "
                              "(CompiledEquations(eq, jacobian=True))")
-        n = self.eq.n_dof
-        self._load(t, q, qd)          # the jacobian function computes gen itself
+        n, nz = self.eq.n_dof, self.eq.n_states
+        self._load(t, q, qd, z=z)     # the jacobian function computes gen itself
         scratch = np.empty(self.pattern.n_scratch)
         entries = np.empty(len(self.pattern.rows))
         s, sd, u, ud, gen, delta, rate, force = self._addresses
@@ -518,9 +526,11 @@ class CompiledEquations:
         self._compiled.functions["jacobian"](
             s, sd, u, ud, sw.ctypes.data, gen, delta, rate, force, scratch.ctypes.data,
             entries.ctypes.data)
-        full = np.zeros((n, 2 * n))
+        full = np.zeros((n + nz, 2 * n + nz))
         full[self.pattern.rows, self.pattern.cols] = entries
-        return self._work[:n].copy(), full[:, :n], full[:, n:]
+        if states:
+            return self._work[:n + nz].copy(), full[:, :n], full[:, n:]
+        return self._work[:n].copy(), full[:n, :n], full[:n, n:2 * n]
 
     def accelerations(self, t: float, q: np.ndarray, qd: np.ndarray,
                       z: np.ndarray | None = None) -> np.ndarray:

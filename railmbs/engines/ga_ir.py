@@ -1,6 +1,11 @@
 """The LLVM IR of ``ga``, the compiled generalized-α loop of
 :mod:`railmbs.engines.implicit`, emitted by functions of one job each.
 
+The unknowns of a step are the N = n + n_z "accelerations": q'' of the n coordinates,
+then the rates z' of the laws' n_z internal states, which are integrated as q' is
+(their ā and update of :mod:`railmbs.engines.ga_reference`); the state vector y is
+[q (n), w (N)] with w = [q', z].
+
 The algorithm is the one of :mod:`railmbs.engines.ga_reference` (numpy, readable);
 here each part of a step is one method of :class:`_GaEmitter`, called in the order
 the instructions run: save the step's start and predict, form the trial state, make
@@ -20,8 +25,9 @@ GA_ARGUMENTS = ("y", "acc", "u", "ud", "states", "sw", "mass", "work", "dforce",
                 "ipar", "stats")
 """Arrays of ``ga`` (addresses): y [q, q'] and acc [a, ā] (in/out); u, ud the track
 inputs at t_(n+1) of every step (n_steps × n_u); states the output rows; sw, mass;
-work (gen, delta, rate, force), dforce, jac (the Jacobian's); band, rhs, old (5n:
-q_n, q'_n, a_n, ā_n, a_(n−1)), anew (n) workspace; pos, vel, diag, perm, first the
+work (gen (N: forces, then z'), delta, rate, force), dforce, jac (the Jacobian's);
+band, rhs (N), old (n + 4N: q_n, w_n, a_n, ā_n, a_(n−1)), anew (N) workspace; mass
+(N: the masses, then 1 for each internal state); pos, vel, diag, perm, first the
 :class:`~railmbs.engines.band.BandLayout`; par (doubles: h, α_m, α_f, β, γ, tolerance,
 contraction, limit, pivot floor); ipar (i64: kl, ku, nnz, max iterations, n_u, first
 step, every, n_steps); stats (i64: Newton iterations, Jacobian evaluations, Jacobian
@@ -31,8 +37,12 @@ needed (in/out), failed step, rows written)."""
 class _GaEmitter:
     """Emits ``ga`` for n coordinates and nc channels into one :class:`_Loops`."""
 
-    def __init__(self, n: int, nc: int, straight: bool) -> None:
+    def __init__(self, n: int, nc: int, straight: bool, n_states: int = 0) -> None:
         self.n, self.nc, self.straight = n, nc, straight
+        self.N = n + n_states                 # unknowns: q'' then z'
+        N = self.N
+        # offsets in old: q_n, w_n, a_n, ā_n, a_(n−1)
+        self.o_w, self.o_a, self.o_ab, self.o_ap = n, n + N, n + 2 * N, n + 3 * N
         self.L = L = _Loops()
         for a in GA_ARGUMENTS:
             L.emit(f"%{a} = inttoptr i64 %{a}.a to ptr")
@@ -70,14 +80,14 @@ class _GaEmitter:
 
     def _addresses(self) -> None:
         """Sizes and the addresses of the parts of work and y."""
-        L, n, nc = self.L, self.n, self.nc
+        L, n, nc, N = self.L, self.n, self.nc, self.N
         w = L.op(f"add i64 {L.op(f'add i64 {self.kl}, {self.ku}')}, 1")
-        self.band_size = L.op(f"mul i64 {w}, {n}")
+        self.band_size = L.op(f"mul i64 {w}, {N}")
         self.u_bytes = L.op(f"mul i64 {self.n_u}, 8")
         self.gen = "%work.a"
-        self.delta = L.op(f"add i64 %work.a, {8 * n}")
-        self.rate = L.op(f"add i64 %work.a, {8 * (n + nc)}")
-        self.force = L.op(f"add i64 %work.a, {8 * (n + 2 * nc)}")
+        self.delta = L.op(f"add i64 %work.a, {8 * N}")
+        self.rate = L.op(f"add i64 %work.a, {8 * (N + nc)}")
+        self.force = L.op(f"add i64 %work.a, {8 * (N + 2 * nc)}")
         self.yd = L.op(f"add i64 %y.a, {8 * n}")
 
     def _slots(self) -> None:
@@ -92,44 +102,52 @@ class _GaEmitter:
 
     # ------------------------------------------------------ the step's parts
     def stage(self) -> None:
-        """q, q' into y and ā into acc[n:] from the trial acceleration anew (a_n, ā_n
-        are kept in old)."""
-        L, n = self.L, self.n
+        """w = [q', z] into y[n:] and ā into acc[N:] from the trial anew (a_n, ā_n are
+        kept in old), then q into y[:n]."""
+        L, n, N = self.L, self.n, self.N
 
-        def one_coordinate(j: str) -> None:
-            an, abn = L.get("%old", j, 2 * n), L.get("%old", j, 3 * n)
+        def one_unknown(j: str) -> None:
+            an, abn = L.get("%old", j, self.o_a), L.get("%old", j, self.o_ab)
             x = L.op(f"fmul double {self.c1}, {L.get('%anew', j)}")
             x = L.op(f"fadd double {x}, {L.op(f'fmul double {self.c2}, {an}')}")
             abar = L.op(f"fsub double {x}, {L.op(f'fmul double {self.c3}, {abn}')}")
-            qn, vn = L.get("%old", j), L.get("%old", j, n)
+            vn = L.get("%old", j, self.o_w)
+            v = L.op(f"fadd double {vn}, {L.op(f'fmul double {self.va}, {abn}')}")
+            v = L.op(f"fadd double {v}, {L.op(f'fmul double {self.vb}, {abar}')}")
+            L.put("%y", j, v, n)
+            L.put("%acc", j, abar, N)       # ā of the trial (acc's a part is a_n meanwhile)
+        L.counted(str(N), one_unknown)
+
+        def one_coordinate(j: str) -> None:
+            qn, vn = L.get("%old", j), L.get("%old", j, self.o_w)
+            abn, abar = L.get("%old", j, self.o_ab), L.get("%acc", j, N)
             q = L.op(f"fadd double {qn}, {L.op(f'fmul double {self.h}, {vn}')}")
             q = L.op(f"fadd double {q}, {L.op(f'fmul double {self.qa}, {abn}')}")
             q = L.op(f"fadd double {q}, {L.op(f'fmul double {self.qb}, {abar}')}")
-            v = L.op(f"fadd double {vn}, {L.op(f'fmul double {self.va}, {abn}')}")
-            v = L.op(f"fadd double {v}, {L.op(f'fmul double {self.vb}, {abar}')}")
             L.put("%y", j, q)
-            L.put("%y", j, v, n)
-            L.put("%acc", j, abar, n)       # ā of the trial (acc's a part is a_n meanwhile)
         L.counted(str(n), one_coordinate)
 
     def predict(self, j: str) -> None:
         """anew = a_n + (a_n − a_(n−1)): linear extrapolation of the acceleration."""
-        L, n = self.L, self.n
-        a = L.get("%old", j, 2 * n)
+        L = self.L
+        a = L.get("%old", j, self.o_a)
         L.put("%anew", j, L.op(f"fsub double {L.op(f'fmul double {_constant(2.0)}, {a}')}, "
-                               f"{L.get('%old', j, 4 * n)}"))
+                               f"{L.get('%old', j, self.o_ap)}"))
 
     def save_start(self) -> None:
-        """The step's start (q_n, q'_n, a_n, ā_n) into old, and the prediction."""
-        L, n = self.L, self.n
+        """The step's start (q_n, w_n, a_n, ā_n) into old, and the prediction."""
+        L, n, N = self.L, self.n, self.N
+
+        def save_q(j: str) -> None:
+            L.put("%old", j, L.get("%y", j))
+        L.counted(str(n), save_q)
 
         def save(j: str) -> None:
-            L.put("%old", j, L.get("%y", j))
-            L.put("%old", j, L.get("%y", j, n), n)
-            L.put("%old", j, L.get("%acc", j), 2 * n)
-            L.put("%old", j, L.get("%acc", j, n), 3 * n)
+            L.put("%old", j, L.get("%y", j, n), self.o_w)
+            L.put("%old", j, L.get("%acc", j), self.o_a)
+            L.put("%old", j, L.get("%acc", j, N), self.o_ab)
             self.predict(j)
-        L.counted(str(n), save)
+        L.counted(str(N), save)
 
     def start_iteration(self, *extra: str) -> None:
         """Iteration count 0, last norm ∞ (then ``extra`` lines)."""
@@ -150,7 +168,7 @@ class _GaEmitter:
 
         def diagonal(j: str) -> None:
             L.put("%band", L.geti("%diag", j), L.get("%mass", j))
-        L.counted(str(n), diagonal)
+        L.counted(str(self.N), diagonal)
 
         def entry(k: str) -> None:
             p = L.geti("%pos", k)
@@ -161,7 +179,7 @@ class _GaEmitter:
         L.counted(self.nnz, entry)
         factored = self.factored
         status = L.op(f"call i64 @band_factor(i64 %band.a, i64 {self.kl}, i64 {self.ku}, "
-                      f"i64 {n}, double {self.floor})")
+                      f"i64 {self.N}, double {self.floor})")
         ok = L.op(f"icmp eq i64 {status}, 0")
         L.emit(f"br i1 {ok}, label %{factored}, label %{singular}")
         L.label(factored)
@@ -183,15 +201,16 @@ class _GaEmitter:
             c = L.geti("%perm", j)
             m_a = L.op(f"fmul double {L.get('%mass', c)}, {L.get('%anew', c)}")
             L.put("%rhs", j, L.op(f"fsub double {m_a}, {L.get('%work', c)}"))
-        L.counted(str(self.n), residual)
+        L.counted(str(self.N), residual)
         solve = ("call void @sparse_solve(i64 %band.a, i64 %rhs.a)" if self.straight else
                  f"call void @band_solve(i64 %band.a, i64 {self.kl}, i64 {self.ku}, "
-                 f"i64 {self.n}, i64 %rhs.a, i64 %first.a)")
+                 f"i64 {self.N}, i64 %rhs.a, i64 %first.a)")
         L.emit(solve, f"store double 0.0, ptr {self.norm_slot}",
                f"store i1 false, ptr {self.bad_slot}")
 
     def correct(self) -> None:
-        """anew −= rhs; the norm max |δa|/(|a| + 1) and whether a NaN was seen."""
+        """anew −= rhs; the norm max |δa|/(|a| + 1), |δz'|/(|z'| + h) for the internal
+        states, and whether a NaN was seen."""
         L = self.L
 
         def update(j: str) -> None:
@@ -201,8 +220,10 @@ class _GaEmitter:
             new = L.op(f"fsub double {a}, {d}")
             L.put("%anew", c, new)
             mag = L.op(f"call double @llvm.fabs.f64(double {a})")
+            unit = L.op(f"select i1 {L.op(f'icmp slt i64 {c}, {self.n}')}, double {self.one}, "
+                        f"double {self.h}")
             scaled = L.op(f"fdiv double {L.op(f'call double @llvm.fabs.f64(double {d})')}, "
-                          f"{L.op(f'fadd double {mag}, {self.one}')}")
+                          f"{L.op(f'fadd double {mag}, {unit}')}")
             nan = L.op(f"fcmp uno double {scaled}, 0.0")
             old_bad = L.op(f"load i1, ptr {self.bad_slot}")
             L.emit(f"store i1 {L.op(f'or i1 {old_bad}, {nan}')}, ptr {self.bad_slot}")
@@ -210,7 +231,7 @@ class _GaEmitter:
             big = L.op(f"fcmp ogt double {scaled}, {cur}")
             L.emit(f"store double {L.op(f'select i1 {big}, double {scaled}, double {cur}')}, "
                    f"ptr {self.norm_slot}")
-        L.counted(str(self.n), update)
+        L.counted(str(self.N), update)
 
     def stopping(self, head: str, done: str, retry: str) -> None:
         """Count the iteration; to ``done`` if converged (the correction, or the error
@@ -255,32 +276,35 @@ class _GaEmitter:
         L.emit(f"br i1 {fresh}, label %{fail}, label %{again}")
         L.label(again)
         L.puti("%stats", "2", "1")
-        L.counted(str(self.n), self.predict)
+        L.counted(str(self.N), self.predict)
         self.start_iteration(f"br label %{head}")
 
     def give_up(self, i: str, code: int) -> None:
         """y, acc back to the step's start; return ``code`` with the step and rows."""
-        L, n = self.L, self.n
+        L, n, N = self.L, self.n, self.N
+
+        def restore_q(j: str) -> None:
+            L.put("%y", j, L.get("%old", j))
+        L.counted(str(n), restore_q)
 
         def restore(j: str) -> None:
-            L.put("%y", j, L.get("%old", j))
-            L.put("%y", j, L.get("%old", j, n), n)
-            L.put("%acc", j, L.get("%old", j, 2 * n))
-            L.put("%acc", j, L.get("%old", j, 3 * n), n)
-        L.counted(str(n), restore)
+            L.put("%y", j, L.get("%old", j, self.o_w), n)
+            L.put("%acc", j, L.get("%old", j, self.o_a))
+            L.put("%acc", j, L.get("%old", j, self.o_ab), N)
+        L.counted(str(N), restore)
         L.puti("%stats", "3", i)
         L.puti("%stats", "4", L.op(f"load i64, ptr {self.row_slot}"))
         L.emit(f"ret i64 {code}")
 
     def accept(self) -> None:
         """The converged step: y and ā from anew, a_(n+1) into acc, a_n kept as a_(n−1)."""
-        L, n = self.L, self.n
+        L = self.L
         self.stage()
 
         def keep(j: str) -> None:
             L.put("%acc", j, L.get("%anew", j))
-            L.put("%old", j, L.get("%old", j, 2 * n), 4 * n)
-        L.counted(str(n), keep)
+            L.put("%old", j, L.get("%old", j, self.o_a), self.o_ap)
+        L.counted(str(self.N), keep)
 
     def output(self, i: str) -> None:
         """Every ``every`` steps (counted from the run's start) y as the next output row;
@@ -292,7 +316,7 @@ class _GaEmitter:
         L.emit(f"br i1 {L.op(f'icmp eq i64 {r}, 0')}, label %{out}, label %{skip}")
         L.label(out)
         row = L.op(f"load i64, ptr {self.row_slot}")
-        base = L.op(f"mul i64 {row}, {2 * n}")
+        base = L.op(f"mul i64 {row}, {n + self.N}")
         L.emit(f"store i1 false, ptr {self.bad_slot}")
 
         def write(j: str) -> None:
@@ -306,7 +330,7 @@ class _GaEmitter:
             old_bad = L.op(f"load i1, ptr {self.bad_slot}")
             either = L.op(f"or i1 {nf}, {far}")
             L.emit(f"store i1 {L.op(f'or i1 {old_bad}, {either}')}, ptr {self.bad_slot}")
-        L.counted(str(2 * n), write)
+        L.counted(str(n + self.N), write)
         L.emit(f"store i64 {L.op(f'add i64 {row}, 1')}, ptr {self.row_slot}")
         broken = L.op(f"load i1, ptr {self.bad_slot}")
         lost = L.name("lost")
@@ -360,10 +384,11 @@ class _GaEmitter:
         return [f"define i64 @ga({params}) {{", "entry:"] + L.slots + L.lines + ["}", ""]
 
 
-def ga_ir(n: int, nc: int, straight: bool = False) -> list[str]:
+def ga_ir(n: int, nc: int, straight: bool = False, n_states: int = 0) -> list[str]:
     """``ga``: n_steps of generalized-α (:mod:`railmbs.engines.ga_reference`) over
     ``equations`` and ``jacobian``; returns 0, 1 (Newton failed at step stats[3]; y, acc
     as at its start), 2 (a state not finite or beyond the limit, row stats[4]) or 3 (a
     pivot of S too small). ``straight``: the solve is the straight-line
-    ``sparse_solve``, else ``band_solve``."""
-    return _GaEmitter(n, nc, straight).function()
+    ``sparse_solve``, else ``band_solve``; ``n_states`` internal states of the laws
+    integrated with the coordinates."""
+    return _GaEmitter(n, nc, straight, n_states).function()

@@ -18,6 +18,24 @@ loaded gondola, same Newton iterations and Jacobian updates):
 * a step whose iteration fails with a fresh matrix is retried from its start in 4, then
   16 sub-steps (:data:`railmbs.engines.implicit.SUBSTEPS`).
 
+Internal states z of the laws (z' = g(q, q', z), first order) are integrated in the same
+step and the same Newton iteration: their rate z'_(n+1) is an unknown beside a_(n+1),
+with its own ā, and z is updated from it as q' is from a::
+
+    w̄_(n+1) = ((1 − α_f)·z'_(n+1) + α_f·z'_n − α_m·w̄_n) / (1 − α_m)
+    z_(n+1) = z_n + h·(1 − γ)·w̄_n + h·γ·w̄_(n+1),     r_z = z'_(n+1) − g(q, q', z) = 0
+
+This is generalized-α's first-order form (Jansen, Whiting & Hulbert 2000) in the
+Arnold–Brüls parametrisation with the coefficients of the second-order part: it is
+second-order accurate because γ = 1/2 + α_f − α_m (Arnold & Brüls 2007, the condition
+of the q' update, which is this update), A-stable, and a mode far beyond the step
+(h·λ → −∞) is damped by ρ∞ per step, as for the coordinates (the eigenvalues of the
+amplification there are 0, −(1 − γ)/γ and −α_f/(1 − α_f) = −ρ∞). The unknowns are
+x = [a, z'] (N = n + n_z), the "velocities" w = [q', z], the "mass" 1 on a state's row,
+and the Newton matrix S = diag(M, I) − h·γ·κ·∂F/∂w − h²·β·κ·∂F/∂q with F = [f, g].
+The norm of a state's correction is |δz'|/(|z'| + h·1 m/s²) (its effect on z, h·γ·δz',
+weighed as a coordinate's h²·β·δa).
+
 The linear algebra is dense here (LU with partial pivoting, scipy), banded without
 pivoting in the compiled code: the corrections differ by rounding.
 """
@@ -41,15 +59,17 @@ from railmbs.engines.implicit import (
 from railmbs.errors import SimulationError
 
 Forces = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
-"""f(t, q, q'): the generalized forces (N, N·m) of the free coordinates."""
+"""F(t, q, w), w = [q', z]: the generalized forces (N, N·m) of the free coordinates,
+then the rates g of the internal states."""
 
 Jacobian = Callable[[float, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
-"""(f, ∂f/∂q, ∂f/∂q') at (t, q, q')."""
+"""(F, ∂F/∂q (N × n), ∂F/∂w (N × N)) at (t, q, w)."""
 
 
 @dataclass
 class State:
-    """What one step starts from: q_n, q'_n, a_n, ā_n and a_(n−1) (the predictor's)."""
+    """What one step starts from: q_n, w_n = [q'_n, z_n], x_n = [a_n, z'_n], its ā_n
+    and x_(n−1) (the predictor's)."""
 
     q: np.ndarray
     v: np.ndarray
@@ -79,10 +99,10 @@ class ReferenceGeneralizedAlpha:
 
     Parameters
     ----------
-    mass : ndarray (n,), kg and kg·m²
-        The diagonal of M.
+    mass : ndarray (N,), kg and kg·m²
+        The diagonal of M, then 1 for each internal state.
     forces, jacobian : callable
-        f(t, q, q') (:data:`Forces`) and its partial derivatives (:data:`Jacobian`).
+        F(t, q, w) (:data:`Forces`) and its partial derivatives (:data:`Jacobian`).
     rho : float, -
         Spectral radius ρ∞ in [0, 1].
     tolerance : float, -
@@ -91,12 +111,16 @@ class ReferenceGeneralizedAlpha:
         An iteration shrinking the correction by less than this refreshes the matrix.
     max_iterations : int
         Iterations of a step before the matrix is made anew.
+    n_coordinates : int, optional
+        n, the coordinates (the rest of the N unknowns are internal states); default N.
     """
 
     def __init__(self, mass: np.ndarray, forces: Forces, jacobian: Jacobian,
                  rho: float = SPECTRAL_RADIUS, tolerance: float = TOLERANCE,
-                 contraction: float = CONTRACTION, max_iterations: int = MAX_ITERATIONS) -> None:
+                 contraction: float = CONTRACTION, max_iterations: int = MAX_ITERATIONS,
+                 n_coordinates: int | None = None) -> None:
         self.mass = np.asarray(mass, dtype=float)
+        self.n = self.mass.size if n_coordinates is None else int(n_coordinates)
         self.forces, self.jac = forces, jacobian
         self.co = coefficients(rho)
         self.tolerance, self.contraction = tolerance, contraction
@@ -107,10 +131,11 @@ class ReferenceGeneralizedAlpha:
     # ---------------------------------------------------------------- one step
     def trial(self, s: State, a_new: np.ndarray, h: float
               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """q_(n+1), q'_(n+1), ā_(n+1) of a trial acceleration a_(n+1)."""
+        """q_(n+1), w_(n+1), ā_(n+1) of a trial x_(n+1) = [a_(n+1), z'_(n+1)]."""
         am, af, beta, gamma = (self.co[k] for k in ("alpha_m", "alpha_f", "beta", "gamma"))
+        n = self.n
         abar = ((1.0 - af) * a_new + af * s.a - am * s.abar) / (1.0 - am)
-        q = s.q + h * s.v + h * h * (0.5 - beta) * s.abar + h * h * beta * abar
+        q = s.q + h * s.v[:n] + h * h * (0.5 - beta) * s.abar[:n] + h * h * beta * abar[:n]
         v = s.v + h * (1.0 - gamma) * s.abar + h * gamma * abar
         return q, v, abar
 
@@ -119,7 +144,8 @@ class ReferenceGeneralizedAlpha:
         am, af, beta, gamma = (self.co[k] for k in ("alpha_m", "alpha_f", "beta", "gamma"))
         kappa = (1.0 - af) / (1.0 - am)
         f, dq, dv = self.jac(t, q, v)
-        S = np.diag(self.mass) - h * gamma * kappa * dv - h * h * beta * kappa * dq
+        S = np.diag(self.mass) - h * gamma * kappa * dv
+        S[:, : self.n] -= h * h * beta * kappa * dq
         self.lu = scipy.linalg.lu_factor(S)
         self.counters.jacobian_updates += 1
         return f
@@ -139,7 +165,8 @@ class ReferenceGeneralizedAlpha:
                 else:
                     f = self.forces(t_next, q, v)
                 delta = scipy.linalg.lu_solve(self.lu, self.mass * a_new - f)
-                scaled = np.abs(delta) / (np.abs(a_new) + 1.0)
+                unit = np.where(np.arange(a_new.size) < self.n, 1.0, h)
+                scaled = np.abs(delta) / (np.abs(a_new) + unit)
                 a_new = a_new - delta
                 self.counters.newton_iterations += 1
                 k += 1
@@ -168,8 +195,9 @@ class ReferenceGeneralizedAlpha:
     # ------------------------------------------------------------------ a run
     def run(self, y0: np.ndarray, a0: np.ndarray, steps: int, every: int, dt: float,
             limit: float) -> tuple[np.ndarray, np.ndarray]:
-        """``steps`` steps of ``dt`` from [q, q'] = y0 with a_0 = ā_0 = a_(−1) = a0;
-        the states every ``every`` steps (the first row y0).
+        """``steps`` steps of ``dt`` from [q, w] = y0 (w = [q', z]) with
+        x_0 = ā_0 = x_(−1) = a0 ([q'', z'] at the start); the states every ``every``
+        steps (the first row y0).
 
         Raises
         ------
@@ -177,7 +205,7 @@ class ReferenceGeneralizedAlpha:
             The iteration failed even in the smallest sub-steps, or a state is not finite
             or a coordinate beyond ``limit``.
         """
-        n = self.mass.size
+        n = self.n
         s = State(y0[:n].copy(), y0[n:].copy(), a0.copy(), a0.copy(), a0.copy())
         rows = [np.concatenate([s.q, s.v])]
         for i in range(steps):
@@ -208,3 +236,29 @@ class ReferenceGeneralizedAlpha:
             return trial
         raise SimulationError(f"Newton's iteration did not converge at t = {t:.6g} s, not "
                               f"even in {SUBSTEPS[-1]} sub-steps")
+
+
+def for_compiled(ce: object, **options: float) -> ReferenceGeneralizedAlpha:
+    """The reference over compiled equations (with their Jacobian): F = [f, z'] and its
+    partial derivatives at (t, q, w), w = [q', z], from ``ce`` (a
+    :class:`~railmbs.engines.compiled.CompiledEquations` made with ``jacobian=True``).
+
+    Parameters
+    ----------
+    ce : CompiledEquations
+    **options
+        ``rho``, ``tolerance``, ``contraction``, ``max_iterations`` as
+        :class:`ReferenceGeneralizedAlpha`.
+    """
+    eq = ce.eq                                                    # type: ignore[attr-defined]
+    n = eq.n_dof
+
+    def forces(t: float, q: np.ndarray, w: np.ndarray) -> np.ndarray:
+        return ce._call(t, q, w[:n], ce.switches, z=w[n:]).copy()  # type: ignore[attr-defined]
+
+    def jacobian(t: float, q: np.ndarray, w: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return ce.jacobian(t, q, w[:n], z=w[n:], states=True)     # type: ignore[attr-defined]
+
+    return ReferenceGeneralizedAlpha(np.concatenate([eq.mass, np.ones(eq.n_states)]), forces,
+                                     jacobian, n_coordinates=n, **options)  # type: ignore[arg-type]

@@ -39,6 +39,16 @@ an iteration contracts by less than :data:`CONTRACTION` or has not converged in
 then 16 sub-steps (then the run fails with a reason). Converged: see
 :data:`TOLERANCE`.
 
+The laws' internal states z (stick–slip friction, Maxwell dampers: z' = g(q, q', z))
+are integrated in the same step and Newton iteration, their rates z'_(n+1) unknowns
+beside a_(n+1), z updated from them as q' is from a (generalized-α's first-order form;
+second order, A-stable, ρ∞ for the stiff states too: see
+:mod:`railmbs.engines.ga_reference`); S then has N = n + n_z rows, the blocks
+∂f/∂z, ∂g/∂q, ∂g/∂q', ∂g/∂z from the same dual-number Jacobian. A stick–slip element
+without stick damping (c_s = 0) has a slip rate discontinuous in the state: where its
+limit changes with another link's force, a step may have no solution, and the run
+fails naming it (:func:`ideal_elements_hint`).
+
 The linear algebra is emitted too (:mod:`railmbs.engines.band`): S is banded once its
 coordinates are renumbered by reverse Cuthill–McKee (the bodies of a train couple
 only to their neighbours), and factorised as a band without pivoting (a pivot below
@@ -104,22 +114,53 @@ def coefficients(rho: float) -> dict[str, float]:
 
 
 def implicit_ir(n: int, nc: int, layout: BandLayout | None = None,
-                rows: np.ndarray | None = None, cols: np.ndarray | None = None) -> list[str]:
+                rows: np.ndarray | None = None, cols: np.ndarray | None = None,
+                n_states: int = 0) -> list[str]:
     """The band factorisation and solution and ``ga`` for a model of n free
-    coordinates and nc link channels (they call its ``equations`` and ``jacobian``);
-    with the layout and Jacobian pattern of the model, the straight-line solve
-    (:data:`STRAIGHT_SOLVE`) where it is small enough."""
+    coordinates, nc link channels and n_states internal states of its laws (they call
+    its ``equations`` and ``jacobian``); with the layout and Jacobian pattern of the
+    model, the straight-line solve (:data:`STRAIGHT_SOLVE`) where it is small enough."""
     text = _band_ir()
     straight = False
     if layout is not None and rows is not None and cols is not None:
-        structure = factor_structure(layout, rows, cols, n)
+        structure = factor_structure(layout, rows, cols, n, n_states)
         if sum(len(r) for r in structure) <= STRAIGHT_SOLVE:
             text += _straight_solve_ir(layout, structure)
             straight = True
-    return text + ga_ir(n, nc, straight)
+    return text + ga_ir(n, nc, straight, n_states)
 
 
 # ------------------------------------------------------------- the run
+def ideal_elements_hint(eq: Any) -> str:
+    """A hint naming the stick–slip links without stick damping (c_s = 0, the ideal
+    element), or "": their slip rate jumps between 0 and Δ' with the state, so the
+    implicit equations of a step may have no solution where the limit T changes (a
+    normal force from another link) and the element sits on the limit."""
+    names = [str(eq.channels[int(c)]) for g in eq.groups + eq.dependent_groups
+             if "stick_damping" in g.params
+             for c, cs in zip(g.channels, g.params["stick_damping"]) if float(cs) == 0.0]
+    if not names:
+        return ""
+    return (f" (the stick-slip link(s) {', '.join(names[:3])}{', ...' if len(names) > 3 else ''} "
+            f"have stick_damping 0, whose slip rate is discontinuous in the state: give them "
+            f"stick_damping > 0 or run with --solver rk4)")
+
+
+def first_rates(ce: Any, y: np.ndarray) -> np.ndarray:
+    """[q'', z'] at t = 0 of the state y = [q, q', z] (m/s², rad/s²; the states' units
+    per s): a_0 = ā_0 of the first step.
+
+    Parameters
+    ----------
+    ce : CompiledEquations
+    y : ndarray (2·n_dof + n_states,)
+        [q, q', z] (m, rad; m/s, rad/s; the laws' internal states)."""
+    n = ce.eq.n_dof
+    out = ce._call(0.0, y[:n], y[n:2 * n], ce.switches, z=y[2 * n:]).copy()
+    out[:n] /= ce.eq.mass
+    return out
+
+
 @dataclass
 class ImplicitStatistics:
     """What a run of :func:`generalized_alpha` did."""
@@ -152,8 +193,9 @@ def generalized_alpha(ce: Any, y0: np.ndarray, steps: int, every: int, dt: float
     ----------
     ce : CompiledEquations
         Compiled with ``jacobian=True`` (:mod:`railmbs.engines.compiled`).
-    y0 : ndarray (2·n_dof,)
-        Initial [q, q'] (m, rad; m/s, rad/s).
+    y0 : ndarray (2·n_dof + n_states,)
+        Initial [q, q', z] (m, rad; m/s, rad/s; z: the laws' internal states,
+        ``ce.eq.state_names``).
     steps, every : int
         Number of steps; output every this many.
     dt : float, s
@@ -170,7 +212,7 @@ def generalized_alpha(ce: Any, y0: np.ndarray, steps: int, every: int, dt: float
     Returns
     -------
     time : ndarray (nt,), s
-    states : ndarray (nt, 2·n_dof)
+    states : ndarray (nt, 2·n_dof + n_states)
     stats : ImplicitStatistics
 
     Raises
@@ -180,28 +222,31 @@ def generalized_alpha(ce: Any, y0: np.ndarray, steps: int, every: int, dt: float
         not finite or beyond ``limit``.
     """
     eq = ce.eq
-    n = eq.n_dof
+    n, nz = eq.n_dof, eq.n_states
+    N = n + nz                             # unknowns: q'', then the states' rates z'
     tolerance = TOLERANCE if tolerance is None else tolerance
     y = np.array(y0, dtype=float)
-    if y.shape != (2 * n,):
-        raise ValueError(f"generalized_alpha: y0 must hold [q, q'] of the {n} free "
-                         f"coordinates, shape ({2 * n},), got {y.shape}")
+    if y.shape != (n + N,):
+        raise ValueError(f"generalized_alpha: y0 must hold [q, q', z] of the {n} free "
+                         f"coordinates and {nz} internal states, shape ({n + N},), got "
+                         f"{y.shape}")
     layout = ce.band
     pattern = ce.pattern
     co = coefficients(rho)
     run = ce.functions["ga"]
-    acc = np.empty(2 * n)
-    acc[:n] = ce.accelerations(0.0, y[:n], y[n:])
-    acc[n:] = acc[:n]
+    acc = np.empty(2 * N)                  # [a, z'] and their ā
+    acc[:N] = first_rates(ce, y)
+    acc[N:] = acc[:N]
     n_out = steps // every + 1
-    states = np.zeros((n_out, 2 * n))
+    states = np.zeros((n_out, n + N))
     states[0] = y
-    work = np.zeros(n + 3 * eq.n_channels)
+    mass = np.concatenate([eq.mass, np.ones(nz)])     # the states' rows: z' − g = 0
+    work = np.zeros(N + 3 * eq.n_channels)
     dforce = np.zeros(pattern.n_scratch)
     jac = np.zeros(len(pattern.rows))
-    band = np.zeros(n * layout.width)
-    rhs, old, anew = np.zeros(n), np.zeros(5 * n), np.zeros(n)
-    old[4 * n:] = acc[:n]                  # a_(n−1) of the first step's predictor
+    band = np.zeros(N * layout.width)
+    rhs, old, anew = np.zeros(N), np.zeros(n + 4 * N), np.zeros(N)
+    old[n + 3 * N:] = acc[:N]              # a_(n−1) of the first step's predictor
     stats = np.zeros(5, dtype=np.int64)
     stats[2] = 1
     floor = 1e-13 * float(np.max(eq.mass))
@@ -214,7 +259,7 @@ def generalized_alpha(ce: Any, y0: np.ndarray, steps: int, every: int, dt: float
                         CONTRACTION, limit, floor])
         ipar = np.array([layout.kl, layout.ku, len(jac), MAX_ITERATIONS, n_u, first, out_every,
                          n_steps], dtype=np.int64)
-        arrays = (y, acc, u, ud, rows, ce.switches, eq.mass, work, dforce, jac, band, rhs, old,
+        arrays = (y, acc, u, ud, rows, ce.switches, mass, work, dforce, jac, band, rhs, old,
                   anew, layout.pos, layout.velocity, layout.diagonal, layout.perm, layout.first,
                   par, ipar, stats)
         return run(*(a.ctypes.data for a in arrays))
@@ -263,7 +308,7 @@ def generalized_alpha(ce: Any, y0: np.ndarray, steps: int, every: int, dt: float
                     raise SimulationError(
                         f"run of {eq.model.name!r} failed at t = {t:.6g} s: Newton's iteration of "
                         f"the implicit integrator did not converge, not even in {SUBSTEPS[-1]} "
-                        f"sub-steps of {dt / SUBSTEPS[-1]:.3g} s")
+                        f"sub-steps of {dt / SUBSTEPS[-1]:.3g} s{ideal_elements_hint(eq)}")
                 retried += 1
                 stats[2] = 1
                 if (done + step + 1) % every == 0:
