@@ -25,6 +25,7 @@ from railmbs.model.links import Link
 
 
 _OVT = exu.OutputVariableType
+_CURRENT = exu.ConfigurationType.Current
 OUTPUT_KINDS = {"cartesian": (_OVT.Displacement, _OVT.Velocity),
                 "coordinate": (_OVT.Displacement, _OVT.Velocity),
                 "rigid": (_OVT.DisplacementLocal, _OVT.Rotation, _OVT.VelocityLocal,
@@ -72,9 +73,8 @@ def joint_rotation(mbs: Any, node: int) -> list[list[float]]:
     a lateral force F·θ that the fixed axes of the equations do not have: a first-order
     difference between the engines (the rear bogie's lateral motion 2 % apart over ORE
     B176, falling only as the amplitude^1.0)."""
-    a = np.asarray(mbs.GetNodeOutput(node, _OVT.RotationMatrix,
-                                     configuration=exu.ConfigurationType.Current), dtype=float)
-    return a.reshape(3, 3).tolist()
+    a = mbs.GetNodeOutput(node, _OVT.RotationMatrix, configuration=_CURRENT).tolist()
+    return [a[0:3], a[3:6], a[6:9]]
 
 
 def _joint_kinematics(dl: list, rot: list, vl: list, wl: list, R: list | None,

@@ -256,6 +256,11 @@ class _Switches:
         """The variable (symbolic) or its current value (Python)."""
         return self.values[name]
 
+    def value(self, name: str) -> float:
+        """The current value of a switch or input (a float, also when symbolic)."""
+        v = self.values[name]
+        return v.Evaluate() if self.symbolic else v
+
     def set(self, name: str, value: float) -> None:
         if self.symbolic:
             self.values[name].SetValue(float(value))

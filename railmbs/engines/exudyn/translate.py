@@ -625,6 +625,13 @@ class ExudynModel(StatesMixin):
         if stateful or not fixed:        # Python: it reads the ODE1 coordinates or a node
             ops = MathOps
             pvar = self._python_var()
+        if not fixed and not stateful:
+            # the switches' and track inputs' values as the symbolic connectors read them
+            # (set once a step): sampling the track at every new t cost 35 µs a call
+            sw = self.switches
+
+            def svar(name: str) -> float:
+                return sw.value(name)
 
         def uf(mbs, t, itemNumber, displacement, rotation, velocity, angularVelocity,
                stiffness, damping, rotJ0, rotJ1, offset):
@@ -638,7 +645,7 @@ class ExudynModel(StatesMixin):
                 f, m = self._group_forces(prepared, d, v, rot, ops, pvar(t), None,
                                           self._state_reader(self._states_now(mbs)))
             else:
-                f, m = self._group_forces(prepared, d, v, rot, ops, None if fixed else pvar(t))
+                f, m = self._group_forces(prepared, d, v, rot, ops, None if fixed else svar)
             if not fixed:
                 # back to the joint frame: a_local = Rᵀ·a
                 f = [R[0][i] * f[0] + R[1][i] * f[1] + R[2][i] * f[2] for i in range(3)]
