@@ -8,7 +8,14 @@ critical_speeds.json, root_locus.png, damping.png, nonlinear.csv, amplitude.png)
 ends with checks against independent solutions (the rig's Hurwitz critical speed,
 Klingel's frequency) and between the two formulations; exits 1 if one fails.
 
-    python3 validation/stability_report.py [--quick] [--out validation/report]
+The vehicles on profiles (``*_profiles``) stand beside their constant-conicity files in a
+table of their critical speeds and equivalent conicities; their nonlinear runs are the
+equations engine's only (:data:`NONLINEAR_ENGINES`). ``--vehicles a,b`` reruns some
+vehicles and keeps the others' results: each vehicle's section is kept in
+``stability_<vehicle>/SECTION.md`` and its figures in ``stability.json``, and the report
+is put together from all of them.
+
+    python3 validation/stability_report.py [--quick] [--vehicles a,b] [--out validation/report]
 """
 
 from __future__ import annotations
@@ -38,7 +45,24 @@ VEHICLES = {  # linear speeds (start, stop, step, m/s), bifurcation speeds (m/s)
     "gondola_loaded": ((2.0, 60.0, 1.0), (10.0, 15.0, 20.0, 25.0, 30.0, 35.0)),
     "gondola_empty": ((2.0, 60.0, 1.0), (5.0, 10.0, 15.0, 20.0, 25.0)),
     "manchester_coach": ((2.0, 80.0, 1.0), (30.0, 45.0, 60.0, 75.0)),
+    # on profiles (issue 23): beside the paper's constant-conicity files above
+    "wheelset_rig_profiles": ((2.0, 60.0, 0.5), (10.0, 15.0, 20.0, 25.0, 30.0)),
+    "gondola_loaded_profiles": ((2.0, 60.0, 1.0), (10.0, 15.0, 20.0, 25.0, 30.0, 35.0)),
+    "gondola_loaded_profiles_worn": ((2.0, 60.0, 1.0), (10.0, 15.0, 20.0, 25.0, 30.0, 35.0)),
+    "gondola_empty_profiles": ((2.0, 60.0, 1.0), (5.0, 10.0, 15.0, 20.0, 25.0)),
+    "gondola_empty_profiles_worn": ((2.0, 60.0, 1.0), (5.0, 10.0, 15.0, 20.0, 25.0)),
+    "manchester_coach_profiles": ((2.0, 80.0, 1.0), (30.0, 45.0, 60.0, 75.0)),
 }
+NONLINEAR_ENGINES = {name: ("equations",) for name in VEHICLES if "_profiles" in name}
+"""Whose nonlinear runs, where not both engines: on profiles Exudyn's contact user
+function (a table lookup tree per column and wheel) costs about 12 s of CPU per simulated
+second of the rig alone (0.5 s in 18.8 s wall at load 13), so the 20 s bifurcation runs
+of the profile vehicles are the equations engine's; their linear analysis is in both."""
+NONLINEAR_DT = {**{name: 5e-5 for name in NONLINEAR_ENGINES}, "gondola_empty_profiles": 1e-5}
+"""s: RK4 steps other than DT's. On profiles the Hertz contact is stiff: the rig's RK4
+limit at 10 m/s is 9.8e-5 s (stiffest mode -2.85e4 1/s, its wheelset's y; the engine
+refuses 1e-4 s), the empty gondola's on new 1520 profiles 1.7e-5 s (-1.64e5 1/s, mostly a
+wheel's contact on its lateral track mass)."""
 DURATION = 20.0     # s, each bifurcation run
 DT = {"equations": 1e-4, "exudyn": 5e-4}
 """s: RK4 needs 1e-4 s (the loaded gondola's limit is 1.25e-4 s); Exudyn's
@@ -132,6 +156,75 @@ def _discussion(vehicles: dict, report: Path) -> list[str]:
     return out
 
 
+def _merge(head: list[str], summary: dict, out: Path) -> tuple[list[str], list[str]]:
+    """The report of every vehicle with a result: those just run (in ``summary``) and
+    those of earlier runs (their ``stability.json`` entry and ``SECTION.md``), in the
+    order of :data:`VEHICLES`; the failures of all of them. ``summary`` gets the earlier
+    entries."""
+    path = out / "stability.json"
+    if path.is_file():
+        earlier = json.loads(path.read_text(encoding="utf-8")).get("vehicles", {})
+        for name, entry in earlier.items():
+            summary["vehicles"].setdefault(name, entry)
+    md, failures = list(head), []
+    names = [n for n in VEHICLES if n in summary["vehicles"]]
+    names += [n for n in summary["vehicles"] if n not in names]
+    for name in names:
+        section = out / f"stability_{name}" / "SECTION.md"
+        if section.is_file():
+            md += [*section.read_text(encoding="utf-8").rstrip("\n").splitlines(), ""]
+        failures += summary["vehicles"][name].get("failures", [])
+    return md, failures
+
+
+def _conicity_of(model: rm.Model) -> str:
+    """The contact of a vehicle in words: its constant conicity, or its profile pair and
+    that pair's EN 15302 equivalent conicity at 3 mm (railmbs.contact.conicity)."""
+    from railmbs.contact.conicity import equivalent_conicity
+
+    for link in model.links:
+        law = link.law
+        if getattr(link, "is_contact", False):
+            t = law.table
+            c = equivalent_conicity(t.y, t.delta_r, [3e-3]).tan_gamma_e[0]
+            pair = "/".join(t.meta.get(k, "?").split("'")[1] for k in ("wheel_right",
+                                                                         "rail_right"))
+            return f"profiles {pair}, tanγe(3 mm) = {c:.3f}"
+        if link.is_creep:
+            return f"constant conicity {law.conicity:g}"
+    return "no wheel-rail contact"
+
+
+def _profiles_beside_paper(vehicles: dict) -> list[str]:
+    """Each profile vehicle's critical speeds beside its constant-conicity file's."""
+    rows = []
+    for name in VEHICLES:
+        if "_profiles" not in name or name not in vehicles:
+            continue
+        base = name.split("_profiles")[0]
+        for n in (base, name):
+            if n not in vehicles:
+                continue
+            e = vehicles[n]
+            lin = {(f, g): _critical(e, f, g)[1] for f in ("off", "stick")
+                   for g in ("equations", "exudyn")}
+            nl = _nonlinear(e)[1]
+            what = _conicity_of(rm.load(ROOT / "vehicles" / f"{n}.yaml"))
+            rows.append(f"| {n} | {what} | {lin['off', 'equations']} / "
+                        f"{lin['off', 'exudyn']} | {lin['stick', 'equations']} / "
+                        f"{lin['stick', 'exudyn']} | {nl} |")
+    if not rows:
+        return []
+    return ["## On profiles, beside the paper's constant-conicity model", "",
+            "Linear critical speed (equations / Exudyn), dry friction off and in stick; "
+            "nonlinear critical speed of the equations engine's bifurcation runs (on "
+            "profiles the nonlinear runs are the equations engine's only: "
+            "NONLINEAR_ENGINES). The profile's equivalent conicity (EN 15302, 3 mm "
+            "amplitude, from its contact table) stands beside the paper's constant one.",
+            "", "| vehicle | contact | linear, friction off | linear, friction stick | "
+            "nonlinear |", "|---|---|---|---|---|", *rows, ""]
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true",
@@ -161,6 +254,7 @@ def main(argv=None) -> int:
           "quarter; the nonlinear critical speed is the lowest speed with a sustained "
           "oscillation.", ""]
     failures: list[str] = []
+    start_of_sections = len(md)
     for name in names:
         (lo, hi, step), nl_speeds = VEHICLES[name]
         if args.quick:
@@ -168,14 +262,19 @@ def main(argv=None) -> int:
         model = rm.load(ROOT / "vehicles" / f"{name}.yaml")
         speeds = np.arange(lo, hi + 0.5 * step, step)
         entry: dict = {}
+        start, first_failure = len(md), len(failures)
         md += [f"## {name}", ""]
         for friction in (False, True):
             t0 = time.perf_counter()
             nonlinear = None if friction else NonlinearSettings(
                 "bifurcation", nl_speeds, duration=duration,
-                dt=DT["equations"], engine_dt={"exudyn": DT["exudyn"]})
+                dt=NONLINEAR_DT.get(name, DT["equations"]), engine_dt={"exudyn": DT["exudyn"]})
+            only = NONLINEAR_ENGINES.get(name)
             st = study(model, speeds, ("equations", "exudyn"), friction=friction,
-                       nonlinear=nonlinear)
+                       nonlinear=None if only else nonlinear)
+            if only and nonlinear is not None:
+                nl = study(model, speeds[:2], only, friction=friction, nonlinear=nonlinear)
+                st.nonlinear, st.nonlinear_settings = nl.nonlinear, nonlinear
             wall = time.perf_counter() - t0
             tag = "stick" if friction else "off"
             folder = out / f"stability_{name}" / f"friction_{tag}"
@@ -217,14 +316,22 @@ def main(argv=None) -> int:
                     if not ok:
                         failures.append(f"rig, {e}: critical speed against Hurwitz {exact:.3f}")
                 md.append("")
+        entry["failures"] = failures[first_failure:]
         summary["vehicles"][name] = entry
+        if not args.quick:     # kept, so that a later run of other vehicles keeps it
+            (out / f"stability_{name}" / "SECTION.md").write_text(
+                "\n".join(md[start:]), encoding="utf-8")
+    if not args.quick:
+        md, failures = _merge(md[:start_of_sections], summary, out)
     write_json(out / "stability.json", summary)
+    md += _profiles_beside_paper(summary["vehicles"])
     md += _discussion(summary["vehicles"], out)
     md += ["## Verdict", "", "PASSED" if not failures else "FAILED:\n\n- "
            + "\n- ".join(failures), ""]
     (out / ("STABILITY_quick.md" if args.quick else "STABILITY.md")).write_text(
         "\n".join(md), encoding="utf-8")
-    print(json.dumps({n: {k: v["linear"]["equations"]["critical"] for k, v in e.items()}
+    print(json.dumps({n: {k: v["linear"]["equations"]["critical"] for k, v in e.items()
+                          if k.startswith("friction_")}
                       for n, e in summary["vehicles"].items()}, indent=1)[:2000])
     if failures:
         print("FAILED: " + "; ".join(failures), file=sys.stderr)
