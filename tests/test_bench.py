@@ -90,7 +90,10 @@ def test_bench_quick(tmp_path):
         assert _positive(s["wall_s"]) and _positive(s["cpu_s"]), s
     ce = prof["contact_evaluation"]
     assert ce["wheels"] == 8
-    assert 0.0 < ce["us_per_wheel_at_most"] and _positive(ce["paper"]["us_per_evaluation"])
+    for k in ("gondola_profiles", "gondola_paper", "rig_profiles", "rig_paper"):
+        assert _positive(ce[k]["us_per_evaluation"]), (k, ce[k])
+    assert ce["rig_profiles"]["profile_links"] == 2
+    assert _positive(ce["rig_us_per_wheel_at_most"]) and _positive(imp["integration_cpu_s"])
     assert [t["target"].startswith("profile contact:") for t in rep["target_results"]][-3:] \
         == [True] * 3
     # Exudyn's train rows carry its Newton counts (deterministic, unlike the times)

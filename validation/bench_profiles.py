@@ -20,11 +20,11 @@ Figures:
   shared machine the wall time says more about the other users than about railmbs.
 * ``contact_evaluation``: the cost of one evaluation of one wheel's profile contact
   (table lookups, Hertz, creepages, creep law, forces into body axes) in the compiled
-  equations. Measured as the whole equations' evaluation over a batch of states (their
-  ``rows`` function: no Python between evaluations) of the profile gondola, against the
-  same gondola with the paper's constant-conicity link (``gondola_loaded.yaml``), both
-  divided by the number of wheels: the profile link's cost per wheel is at most the first
-  and about the difference more than the paper's link.
+  equations, in CPU time. Measured as the whole equations' evaluation over a batch of
+  states (their ``rows`` function: no Python between evaluations) of the wheelset rig
+  and the gondola on profiles, against the same vehicles with the paper's
+  constant-conicity link: per wheel, the profile link costs at most the rig's whole
+  evaluation over its two wheels, and about the difference more than the paper's link.
 """
 
 from __future__ import annotations
@@ -48,8 +48,12 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 VEHICLE = ROOT / "vehicles" / "gondola_loaded_profiles.yaml"
-PAPER_VEHICLE = ROOT / "vehicles" / "gondola_loaded.yaml"
-"""The same gondola with the paper's constant-conicity wheel-rail link."""
+MODELS = {"gondola_profiles": VEHICLE,
+          "gondola_paper": ROOT / "vehicles" / "gondola_loaded.yaml",
+          "rig_profiles": ROOT / "vehicles" / "wheelset_rig_profiles.yaml",
+          "rig_paper": ROOT / "vehicles" / "wheelset_rig.yaml"}
+"""The models whose evaluation is timed: the gondola and the wheelset rig on profiles and
+with the paper's constant-conicity link."""
 TRACK = ROOT / "vehicles" / "tracks" / "ore_b176_low_1520.yaml"
 SPEED = 20.0
 """m/s"""
@@ -75,8 +79,20 @@ def worker(spec: dict) -> dict:
     track = load_track(TRACK)
     out: dict = {"load_wall_s": time.perf_counter() - t0, "load_cpu_s": _cpu() - c0}
     if spec["kind"] == "contact":
-        out.update(contact_cost(model, railmbs.load(PAPER_VEHICLE), track))
+        out.update(contact_cost(track))
         return out
+    # the integrator's CPU time too (its own figure is wall time, which on a shared
+    # machine counts the other users)
+    import railmbs.engines.equations_engine as engine
+    integrate, cpu = engine.generalized_alpha, {}
+
+    def timed(*a, **k):
+        c = time.process_time()
+        try:
+            return integrate(*a, **k)
+        finally:
+            cpu["s"] = time.process_time() - c
+    engine.generalized_alpha = timed
     settings = RunSettings(spec["duration"], spec["dt"], 1e-3, SPEED, "equations",
                            solver="implicit")
     t0, c0 = time.perf_counter(), _cpu()
@@ -89,43 +105,48 @@ def worker(spec: dict) -> dict:
         out["reached_s"] = (float(exc.results.time[-1]) if exc.results is not None
                             else 0.0)
     out.update(wall_s=time.perf_counter() - t0, cpu_s=_cpu() - c0,
-               implicit=meta.get("implicit"))
+               implicit=meta.get("implicit"), integration_cpu_s=cpu.get("s"))
     return out
 
 
-def contact_cost(model, paper, track) -> dict:
-    """µs per evaluation of the compiled equations of ``model`` and ``paper`` over a batch
-    of states near their statics, and per wheel."""
+def contact_cost(track) -> dict:
+    """CPU µs per evaluation of the compiled equations over a batch of states near
+    statics, of the profile gondola and rig and their constant-conicity versions, and per
+    wheel."""
     import numpy as np
 
+    import railmbs
     from railmbs.engines.compiled import compiled
     from railmbs.engines.equations import Equations
     from railmbs.engines.integrate import static_equilibrium
 
     rng = np.random.default_rng(1)
-    out = {}
-    for name, m in (("profiles", model), ("paper", paper)):
+    out: dict = {}
+    for name, path in MODELS.items():
+        m = railmbs.load(path)
         eq = Equations(m, SPEED, track)
         ce = compiled(eq)
         q0 = static_equilibrium(eq).q
-        # states about statics: wheelsets displaced up to ±3 mm, moving up to ±0.1 m/s
+        # states about statics: coordinates displaced up to ±3 mm, moving up to ±0.1 m/s
         q = q0 + rng.uniform(-3e-3, 3e-3, (BATCH, eq.n_dof))
         qd = rng.uniform(-0.1, 0.1, (BATCH, eq.n_dof))
         times = np.linspace(0.0, 1.0, BATCH)
         best = float("inf")
         for _ in range(7):
-            t0 = time.perf_counter()
+            c0 = time.process_time()
             ce.outputs(times, q, qd)
-            best = min(best, time.perf_counter() - t0)
-        wheels = sum(1 for link in m.links if link.law.kind == "profile_contact") \
-            if name == "profiles" else None
+            best = min(best, time.process_time() - c0)
         out[name] = {"us_per_evaluation": best / BATCH * 1e6, "links": len(m.links),
-                     "channels": eq.n_channels, "dof": eq.n_dof, "profile_links": wheels}
-    wheels = out["profiles"]["profile_links"]
-    out["wheels"] = wheels
-    out["us_per_wheel_at_most"] = out["profiles"]["us_per_evaluation"] / wheels
-    out["us_per_wheel_more_than_paper"] = (out["profiles"]["us_per_evaluation"]
-                                           - out["paper"]["us_per_evaluation"]) / wheels
+                     "channels": eq.n_channels, "dof": eq.n_dof,
+                     "profile_links": sum(1 for link in m.links
+                                          if link.law.kind == "profile_contact")}
+    for vehicle in ("gondola", "rig"):
+        prof, paper = out[f"{vehicle}_profiles"], out[f"{vehicle}_paper"]
+        wheels = prof["profile_links"]
+        out[f"{vehicle}_us_per_wheel_at_most"] = prof["us_per_evaluation"] / wheels
+        out[f"{vehicle}_us_per_wheel_more_than_paper"] = (
+            prof["us_per_evaluation"] - paper["us_per_evaluation"]) / wheels
+    out["wheels"] = out["gondola_profiles"]["profile_links"]
     return out
 
 
@@ -154,16 +175,18 @@ def simulate_command(duration: float, repeats: int, solver: str | None) -> dict:
     with tempfile.TemporaryDirectory(prefix="railmbs_bench_profiles_") as d:
         cmd = [sys.executable, "-m", "railmbs.cli", "simulate", str(VEHICLE.relative_to(ROOT)),
                "--track", str(TRACK.relative_to(ROOT)), "--speed", f"{SPEED:g}", "--duration",
-               f"{duration:g}"] + (["--solver", solver] if solver else [])
+               f"{duration:g}", "--keep-failed"] + (["--solver", solver] if solver else [])
         env = {k: v for k, v in os.environ.items()
                if k not in ("PYTHONDONTWRITEBYTECODE", "RAILMBS_NO_CACHE")}
         env["PYTHONPATH"] = str(ROOT)
         env["RAILMBS_CACHE_DIR"] = os.path.join(d, "cache")
         env["PYTHONPYCACHEPREFIX"] = os.path.join(d, "pycache")
-        walls, cpus, first = [], [], None
+        walls, cpus, first, failed = [], [], None, None
         for i in range(repeats + 1):
             p, wall, cpu = _timed(cmd + ["--out", os.path.join(d, f"run{i}")], env)
-            if p.returncode != 0:
+            if p.returncode == 3:          # failed part-way, its history kept: timed all the same
+                failed = (p.stderr.strip().splitlines() or ["?"])[-1]
+            elif p.returncode != 0:
                 return {"command": " ".join(["railmbs"] + cmd[3:] + ["--out", "DIR"]),
                         "error": (p.stderr.strip().splitlines() or ["?"])[-1]}
             if i == 0:
@@ -174,7 +197,7 @@ def simulate_command(duration: float, repeats: int, solver: str | None) -> dict:
         return {"command": " ".join(["railmbs"] + cmd[3:] + ["--out", "DIR"]),
                 "wall_s": statistics.median(walls), "wall_all_s": walls,
                 "cpu_s": statistics.median(cpus), "cpu_all_s": cpus, "first_wall_s": first,
-                "load_average": list(os.getloadavg())}
+                "load_average": list(os.getloadavg()), **({"failed": failed} if failed else {})}
 
 
 def profile_section(duration: float, repeats: int, quick: bool = False) -> dict:
@@ -204,7 +227,28 @@ def profile_section(duration: float, repeats: int, quick: bool = False) -> dict:
                      newton_per_step=imp[0]["newton_iterations_per_step"],
                      jacobians_per_step=imp[0]["jacobian_updates_per_step"],
                      us_per_step=steps / imp[0]["steps"] * 1e6)
+        cpus = [r["integration_cpu_s"] for r in ok if r.get("integration_cpu_s")]
+        if cpus:
+            entry.update(integration_cpu_s=statistics.median(cpus),
+                         real_time_factor_integration_cpu=duration / statistics.median(cpus))
     sec["implicit"] = entry
+    if "failed" in entry and entry["reached_s"] >= 1.0:
+        # the steps' speed over the part that runs (whole seconds before the failure)
+        part = float(int(entry["reached_s"]))
+        pr = [run_worker({"kind": "run", "duration": part, "dt": IMPLICIT_DT})
+              for _ in range(repeats)]
+        pi = [r["implicit"] for r in pr if "error" not in r and r.get("implicit")]
+        pc = [r["integration_cpu_s"] for r in pr if r.get("integration_cpu_s")]
+        if pi:
+            steps = statistics.median(i["integration_wall_s"] for i in pi)
+            sec["implicit_before_failure"] = {
+                "duration_s": part, "integration_s": steps,
+                "real_time_factor_integration": part / steps,
+                "integration_cpu_s": statistics.median(pc) if pc else None,
+                "real_time_factor_integration_cpu": part / statistics.median(pc) if pc else None,
+                "us_per_step": steps / pi[0]["steps"] * 1e6,
+                "newton_per_step": pi[0]["newton_iterations_per_step"],
+                "jacobians_per_step": pi[0]["jacobian_updates_per_step"]}
     sec["simulate"] = {"default": simulate_command(duration, repeats, None),
                        "implicit": simulate_command(duration, repeats, "implicit")}
     sec["contact_evaluation"] = run_worker({"kind": "contact"})
@@ -215,15 +259,15 @@ def profile_section(duration: float, repeats: int, quick: bool = False) -> dict:
 def profile_targets(sec: dict) -> list[tuple[str, float | None, str, float, str]]:
     """bench.py's target rows of the section (what, value, op, goal, unit)."""
     sim = sec["simulate"]
-    best = min((s["wall_s"] for s in sim.values() if "wall_s" in s), default=None)
     return [
         ("profile contact: implicit equations real-time factor, steps alone (issue 23)",
          sec["implicit"].get("real_time_factor_integration")
          if "failed" not in sec["implicit"] else None, ">=", 50.0, "x"),
         ("profile contact: railmbs simulate end to end, default solver (s; issue 23)",
-         sim["default"].get("wall_s"), "<=", 2.0, ""),
+         None if "failed" in sim["default"] else sim["default"].get("wall_s"), "<=", 2.0, ""),
         ("profile contact: railmbs simulate end to end, --solver implicit (s; issue 23)",
-         sim["implicit"].get("wall_s") if best is not None else None, "<=", 2.0, ""),
+         None if "failed" in sim["implicit"] else sim["implicit"].get("wall_s"), "<=", 2.0,
+         ""),
     ]
 
 
@@ -242,25 +286,42 @@ def describe(sec: dict) -> list[str]:
             (f"; steps alone {e['integration_s']:.3f} s "
              f"({e['real_time_factor_integration']:.0f}x real time, {e['us_per_step']:.1f} µs "
              f"per step, {e['newton_per_step']:.2f} Newton iterations and "
-             f"{e['jacobians_per_step']:.4f} Jacobians per step), compilation "
+             f"{e['jacobians_per_step']:.4f} Jacobians per step; in CPU time "
+             f"{e.get('integration_cpu_s', float('nan')):.3f} s, "
+             f"{e.get('real_time_factor_integration_cpu', float('nan')):.0f}x), compilation "
              f"{e['compile_s']:.2f} s" if "integration_s" in e else "") +
             (f"; FAILED at {e['reached_s']:g} s: {e['failed']}" if "failed" in e else ""))
+    b = sec.get("implicit_before_failure")
+    if b:
+        lines.append(
+            f"  implicit over the first {b['duration_s']:g} s (before the failure): steps alone "
+            f"{b['integration_s']:.3f} s wall ({b['real_time_factor_integration']:.0f}x real "
+            f"time, {b['us_per_step']:.1f} µs per step), "
+            f"{b['integration_cpu_s'] or float('nan'):.3f} s CPU "
+            f"({b['real_time_factor_integration_cpu'] or float('nan'):.0f}x); "
+            f"{b['newton_per_step']:.2f} Newton iterations and {b['jacobians_per_step']:.4f} "
+            f"Jacobians per step")
     for name, s in sec["simulate"].items():
         lines.append(f"  end to end, {name} solver: {s['command']}: " + (
             f"{s['wall_s']:.2f} s wall, {s['cpu_s']:.2f} s CPU (median of "
             f"{len(s['wall_all_s'])}; first, compiling {s['first_wall_s']:.2f} s; load "
-            f"{s['load_average']})" if "wall_s" in s else f"FAILED: {s['error']}"))
+            f"{s['load_average']})" + (f"; the run FAILED part-way: {s['failed']}"
+                                       if "failed" in s else "")
+            if "wall_s" in s else f"FAILED: {s['error']}"))
     c = sec["contact_evaluation"]
     if "error" in c:
         lines.append(f"  contact evaluation: FAILED {c['error']}")
     else:
         lines.append(
-            f"  one evaluation of the compiled equations: profile gondola "
-            f"{c['profiles']['us_per_evaluation']:.2f} µs ({c['wheels']} profile contacts, "
-            f"{c['profiles']['links']} links), paper gondola "
-            f"{c['paper']['us_per_evaluation']:.2f} µs ({c['paper']['links']} links); one "
-            f"wheel's profile contact: at most {c['us_per_wheel_at_most']:.3f} µs, "
-            f"{c['us_per_wheel_more_than_paper']:.3f} µs more than the paper's link")
+            "  one evaluation of the compiled equations (CPU, best of 7 batches of "
+            f"{BATCH} states): " + ", ".join(
+                f"{k.replace('_', ' ')} {c[k]['us_per_evaluation']:.2f} µs ({c[k]['links']} "
+                f"links, {c[k]['profile_links']} profile contacts)" for k in MODELS))
+        lines.append(
+            f"  one wheel's profile contact: at most {c['rig_us_per_wheel_at_most']:.3f} µs "
+            f"(the rig's whole equations / 2), {c['rig_us_per_wheel_more_than_paper']:+.3f} µs "
+            f"against the paper's link (rig), {c['gondola_us_per_wheel_more_than_paper']:+.3f} "
+            f"µs (gondola, whose paper version has flange stops besides)")
     return lines
 
 

@@ -21,7 +21,8 @@ _EPILOG = ("Units are SI (m, s, kg, N) unless an option says otherwise. Exit sta
            "1 cross-check failed, 2 bad input, 3 run failed.")
 
 
-NO_CACHE_HELP = ("neither read nor write the cache of compiled code (in $RAILMBS_CACHE_DIR, "
+NO_CACHE_HELP = ("neither read nor write the cache of compiled code and of profile contact "
+                 "constants (in $RAILMBS_CACHE_DIR, "
                  "default $XDG_CACHE_HOME/railmbs or ~/.cache/railmbs; delete that directory "
                  "to clear it); also for this command's worker processes")
 """Help of ``--no-cache`` (railmbs.engines.cache), on every command that compiles."""
