@@ -150,3 +150,26 @@ def test_valid_profile_wheel_forces_balance_the_pseudo_forces(tmp_path, engine):
         q_sum, rel=1e-6 if engine == "equations" else 4e-4)
     assert all(w.wear_number > 0.0 and w.Y == pytest.approx(w.creep_y + w.flange)
                for w in ws.wheels)
+
+
+def test_valid_curving_command_reports_profile_wheels(tmp_path):
+    """``railmbs curving`` on the profile rig (R 650 m shipped track): one row per wheel
+    (it skipped profile wheels before), their Q summing to the normal pseudo-force on the
+    wheelset and the dead load, (m_w + m_d)·(g·cos φt + V²κ·sin φt)."""
+    import json
+
+    from railmbs.cli import main
+
+    vehicle = VEHICLES / "wheelset_rig_profiles.yaml"
+    track = VEHICLES / "tracks" / "curve_r650_1520.yaml"
+    v = 18.0
+    assert main(["curving", str(vehicle), "--track", str(track), "--speeds", str(v),
+                 "--out", str(tmp_path / "c")]) == 0
+    rows = json.loads((tmp_path / "c" / "curving.json").read_text())["studies"][0]["rows"]
+    assert sorted(r["wheel"] for r in rows) == ["left", "right"]
+    model = railmbs.load(vehicle)
+    m = model.body("wheelset").mass + model.body("dead_load").mass
+    phi = math.asin(0.070 / 1.6)
+    assert sum(r["Q_kN"] for r in rows) * 1e3 == pytest.approx(
+        m * (G * math.cos(phi) + v * v / 650.0 * math.sin(phi)), rel=1e-6)
+    assert all(r["wear_number_N"] > 0.0 and math.isfinite(r["Y/Q"]) for r in rows)
