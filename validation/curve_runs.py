@@ -1,0 +1,149 @@
+"""Dynamic curve runs: every shipped vehicle through every shipped curve of its gauge, at the
+balance speed and two cant deficiencies, cross-checked in both engines (issue 25).
+
+Each case is ``railmbs validate`` (the equations engine against Exudyn, every free
+coordinate compared, a coordinate beyond the tolerance rerun at a quarter of the track
+irregularity and passed only if its difference falls as a second-order effect; the
+amplitude verdict) in a subprocess, so that a case that fails or diverges is recorded and
+the others go on. Per case: the exit status (0 engines agree, 1 they do not, 3 a run
+failed), the verdict lines, the wall time; appended to ``curve_runs.jsonl`` as it goes (a
+rerun skips the cases already there) and tabulated in ``curve_runs.md``.
+
+Speeds (m/s) of a curve R, cant h, cant base S: V = sqrt(R·(a + g·h/S)) for the unbalanced
+lateral acceleration a = 0 (balance), 0.3 and 0.7 m/s². The norm files (vehicles/norms/)
+give no cant deficiency; 0.3 m/s² (1520 mm freight) and 0.7 m/s² (1520 mm passenger) are
+../shared/ANALYSES.md §4's 1520 values, tagged there [U] (not confirmed against the norm's
+text), used for the 1435 mm coach too. The run is 30 s, or shorter where the layout ends
+first (said per case). Stick-slip vehicles run Exudyn with RK44 (its generalized-alpha
+refuses internal states).
+
+    python3 validation/curve_runs.py [--only NAME,...] [--tracks NAME,...] [--out DIR]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+import railmbs  # noqa: E402
+from railmbs.analysis.curvingstudy import curve_sections  # noqa: E402
+from railmbs.track import load_track  # noqa: E402
+
+G = 9.81
+DURATION = 30.0
+ACCELERATIONS = (0.0, 0.3, 0.7)
+TRACKS = {1.520: ("curve_r350_1520", "curve_r650_1520", "s_curve_1520"),
+          1.435: ("curve_r500_1435",)}
+VEHICLES = ("wheelset_rig", "gondola_loaded", "gondola_empty", "manchester_coach",
+            "gondola_loaded_stick", "gondola_empty_stick", "wheelset_rig_profiles",
+            "gondola_loaded_profiles", "gondola_empty_profiles", "manchester_coach_profiles",
+            "gondola_loaded_profiles_worn", "gondola_empty_profiles_worn")
+
+
+def gauge_of(model: railmbs.Model) -> float:
+    """The track gauge the vehicle runs on: its wheelsets' 2·b (1.58 m: 1520 mm)."""
+    from railmbs.model.wheels import wheel_contacts
+    b = max(abs(c.point[1]) for c in wheel_contacts(model))
+    return 1.520 if b > 0.77 else 1.435
+
+
+def cases(names: list[str], tracks: list[str] | None) -> list[dict]:
+    out = []
+    for name in names:
+        model = railmbs.load(ROOT / "vehicles" / f"{name}.yaml")
+        xs = [b.position[0] for b in model.bodies]
+        for trk in TRACKS[gauge_of(model)]:
+            if tracks and trk not in tracks:
+                continue
+            track = load_track(ROOT / "vehicles" / "tracks" / f"{trk}.yaml")
+            sec = max(curve_sections(track), key=lambda c: abs(c.length))
+            lay = track.layout
+            for a in ACCELERATIONS:
+                v = math.sqrt(abs(sec.radius) * (a + G * sec.cant / lay.cant_base))
+                v = round(v, 2)
+                duration = min(DURATION, math.floor((lay.end - max(xs) - 1.0) / v))
+                out.append({"vehicle": name, "track": trk, "radius_m": abs(sec.radius),
+                            "cant_m": sec.cant, "a_m_s2": a, "speed_m_s": v,
+                            "duration_s": float(duration),
+                            "stick": "stick" in name})
+    return out
+
+
+def run_case(case: dict) -> dict:
+    cmd = [sys.executable, "-m", "railmbs.cli", "validate",
+           str(ROOT / "vehicles" / f"{case['vehicle']}.yaml"),
+           "--track", str(ROOT / "vehicles" / "tracks" / f"{case['track']}.yaml"),
+           "--speed", str(case["speed_m_s"]), "--duration", str(case["duration_s"]),
+           "--output-interval", "0.01"]
+    if case["stick"]:
+        cmd += ["--solver", "rk44"]
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+    wall = time.perf_counter() - t0
+    text = (p.stdout + p.stderr).strip().splitlines()
+    return {**case, "status": p.returncode, "wall_s": wall,
+            "verdict": [l for l in text if any(k in l for k in (
+                "PASSED", "FAILED", "fails", "error", "Error", "diverg", "worst", "Worst",
+                "beyond", "second order"))][-8:] or text[-8:],
+            "command": " ".join(["python3", "-m", "railmbs.cli", "validate"] + cmd[4:])}
+
+
+def table(records: list[dict]) -> str:
+    word = {0: "pass", 1: "FAIL (engines disagree)", 2: "bad input", 3: "FAIL (run failed)"}
+    lines = ["| vehicle | track | a (m/s²) | V (m/s) | T (s) | result | wall (s) | what it said |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in records:
+        said = "; ".join(r["verdict"][-2:]).replace("|", "/")[:300]
+        lines.append(f"| {r['vehicle']} | {r['track']} | {r['a_m_s2']:g} | "
+                     f"{r['speed_m_s']:g} | {r['duration_s']:g} | "
+                     f"{word.get(r['status'], r['status'])} | {r['wall_s']:.0f} | {said} |")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--only", default="", help="vehicles, comma-separated (default all)")
+    ap.add_argument("--tracks", default="", help="track names, comma-separated")
+    ap.add_argument("--out", default=str(ROOT / "validation" / "report"))
+    args = ap.parse_args(argv)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    log = out / "curve_runs.jsonl"
+    done = []
+    if log.exists():
+        done = [json.loads(l) for l in log.read_text().splitlines() if l.strip()]
+    key = lambda c: (c["vehicle"], c["track"], c["a_m_s2"])  # noqa: E731
+    seen = {key(r) for r in done}
+    names = [n for n in args.only.split(",") if n] or list(VEHICLES)
+    for case in cases(names, [t for t in args.tracks.split(",") if t] or None):
+        if key(case) in seen:
+            continue
+        rec = run_case(case)
+        print(f"{rec['vehicle']} {rec['track']} a={rec['a_m_s2']:g} V={rec['speed_m_s']:g}: "
+              f"status {rec['status']} ({rec['wall_s']:.0f} s)", flush=True)
+        with log.open("a") as f:
+            f.write(json.dumps(rec) + "\n")
+        done.append(rec)
+    load = os.getloadavg()[0]
+    text = ["# Dynamic curve runs, both engines", "",
+            f"Written by `python3 validation/curve_runs.py` (railmbs {railmbs.__version__}; "
+            f"load average {load:.1f} at the end; 2 cores shared). Each row is one "
+            "`railmbs validate` (its command in curve_runs.jsonl): the equations engine "
+            "against Exudyn with the amplitude verdict. a: the unbalanced lateral "
+            "acceleration V²/R − g·h/S of the speed (0, 0.3, 0.7 m/s²: ANALYSES.md §4's "
+            "1520 values [U]; the norm files give none).", "", table(done), ""]
+    (out / "curve_runs.md").write_text("\n".join(text) + "\n", encoding="utf-8")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
