@@ -75,7 +75,10 @@ def test_bench_quick(tmp_path):
         assert rows[1]["dof"] == 2 * rows[0]["dof"]
         assert rows[1]["links"] == 2 * rows[0]["links"] + 2
         assert _positive(rep["scaling"]["engines"][name]["ratio"])
-    assert len(rep["target_results"]) == 13
+    assert len(rep["target_results"]) == 14
+    sc = rep["simulate_command"]
+    for key in ("cpu_s", "implicit_wall_s", "implicit_cpu_s"):
+        assert _positive(sc[key]), (key, sc)
     # profile contact (issue 23, validation/bench_profiles.py): the implicit run, the command
     # end to end with each solver, the cost of one contact evaluation
     prof = rep["profiles"]

@@ -445,18 +445,41 @@ def main(argv: list[str] | None = None) -> int:
                if k not in ("PYTHONDONTWRITEBYTECODE", "RAILMBS_NO_CACHE")}
         env["PYTHONPATH"] = str(ROOT)
         env["RAILMBS_CACHE_DIR"] = os.path.join(d, "cache")
-        walls, p, first_s = [], None, None
+        walls, cpus, p, first_s = [], [], None, None
+        implicit_walls, implicit_cpus = [], []
         for i in range(repeats + 1):
-            out_dir = os.path.join(d, f"run{i}")
-            t0 = time.perf_counter()
-            p = subprocess.run(cmd[:-1] + [out_dir], capture_output=True, text=True, cwd=ROOT,
-                               env=env)
-            if i > 0:
-                walls.append(time.perf_counter() - t0)
-            else:
-                first_s = time.perf_counter() - t0
+            for solver in ("default", "implicit"):      # --solver implicit too (issue 20)
+                out_dir = os.path.join(d, f"run{i}{solver}")
+                extra = [] if solver == "default" else ["--solver", "implicit"]
+                r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+                t0 = time.perf_counter()
+                p = subprocess.run(cmd[:-1] + [out_dir] + extra, capture_output=True, text=True,
+                                   cwd=ROOT, env=env)
+                wall = time.perf_counter() - t0
+                r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+                cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+                if i == 0 and solver == "default":
+                    first_s = wall
+                elif i > 0:
+                    (walls if solver == "default" else implicit_walls).append(wall)
+                    (cpus if solver == "default" else implicit_cpus).append(cpu)
+                if p.returncode != 0:
+                    break
             if p.returncode != 0:
                 break
+        # without Python's bytecode cache (as in this sandbox), the compiled code cached
+        no_bytecode = {}
+        for solver in ("default", "implicit"):
+            extra = [] if solver == "default" else ["--solver", "implicit"]
+            r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            t0 = time.perf_counter()
+            q = subprocess.run(cmd[:-1] + [os.path.join(d, f"nobytecode{solver}")] + extra,
+                               capture_output=True, text=True, cwd=ROOT,
+                               env=dict(env, PYTHONDONTWRITEBYTECODE="1"))
+            r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            if q.returncode == 0:
+                no_bytecode[solver] = {"wall_s": time.perf_counter() - t0, "cpu_s": (
+                    r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)}
         t0 = time.perf_counter()
         no_cache = subprocess.run(cmd[:-1] + [os.path.join(d, "nocache")], capture_output=True,
                                   text=True, cwd=ROOT, env=dict(env, PYTHONDONTWRITEBYTECODE="1",
@@ -466,12 +489,18 @@ def main(argv: list[str] | None = None) -> int:
             "command": " ".join(["railmbs"] + cmd[3:-1] + ["DIR"]),
             **({"error": (p.stderr.strip().splitlines() or ["?"])[-1]} if p.returncode else
                {"wall_s": statistics.median(walls), "wall_all_s": walls,
+                "cpu_s": statistics.median(cpus), "cpu_all_s": cpus,
+                "implicit_wall_s": statistics.median(implicit_walls),
+                "implicit_cpu_s": statistics.median(implicit_cpus),
                 "first_wall_s": first_s, "load_average": list(os.getloadavg()),
                 "wall_without_bytecode_or_code_cache_s": no_cache_s,
+                "without_bytecode": no_bytecode,
                 "files": sorted(os.listdir(out_dir))})}
     sc = report["simulate_command"]
     print(f"  {sc['command']}: " + (f"{sc['wall_s']:.2f} s end to end with the compiled code "
-                                    f"cached (first, compiling: {sc['first_wall_s']:.2f} s)"
+                                    f"cached, {sc['cpu_s']:.2f} s CPU; --solver implicit "
+                                    f"{sc['implicit_wall_s']:.2f} s, {sc['implicit_cpu_s']:.2f} "
+                                    f"s CPU (first, compiling: {sc['first_wall_s']:.2f} s)"
                                     if "wall_s" in sc else
                                     f"FAILED {sc['error']}"), flush=True)
 
@@ -562,6 +591,8 @@ def main(argv: list[str] | None = None) -> int:
          1.5, ""),
         ("railmbs simulate end to end, compiled code cached (s; issue 20)",
          report["simulate_command"].get("wall_s"), "<=", 0.6, ""),
+        ("railmbs simulate --solver implicit end to end, compiled code cached (s; issue 20)",
+         report["simulate_command"].get("implicit_wall_s"), "<=", 0.6, ""),
         (f"train t({si.get('ratio_cars', '?')} cars)/t(1 car), implicit equations",
          si.get("ratio"), "<=", 10.0, ""),
         (f"train t({ex.get('ratio_cars', '?')} cars)/t(1 car), Exudyn symbolic (issue 20)",
@@ -656,7 +687,12 @@ def main(argv: list[str] | None = None) -> int:
         f"warm, the compiled code cached; the first invocation, compiling, "
         f"{_fmt(sc.get('first_wall_s'), '.2f')} s; "
         f"{_fmt(sc.get('wall_without_bytecode_or_code_cache_s'), '.2f')} s with "
-        f"PYTHONDONTWRITEBYTECODE=1 and --no-cache; load {sc.get('load_average')}), wrote "
+        f"PYTHONDONTWRITEBYTECODE=1 and --no-cache; load {sc.get('load_average')}; "
+        f"CPU {_fmt(sc.get('cpu_s'), '.2f')} s; --solver implicit "
+        f"{_fmt(sc.get('implicit_wall_s'), '.2f')} s, CPU {_fmt(sc.get('implicit_cpu_s'), '.2f')} "
+        f"s; without the bytecode cache, the compiled code cached: " + ", ".join(
+            f"{k} {v['wall_s']:.2f} s (CPU {v['cpu_s']:.2f} s)"
+            for k, v in sc.get("without_bytecode", {}).items()) + "), wrote "
         f"{', '.join(sc['files'])}" if "wall_s" in sc
         else f"FAILED {sc['error']}"))
     print()
