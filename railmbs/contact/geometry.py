@@ -23,8 +23,14 @@ in the track frame; ``kwx``, ``kwy``, ``kry`` principal curvatures at the contac
 in the rolling direction cos(angle in the wheelset)/r, wheel and rail across, positive
 where convex); and the second contact candidate per wheel (the next separate local
 minimum of the gap): ``gap2`` (its gap, 0 where two-point contact), ``s2``, ``u2``,
-``r2``, ``angle2``. Wheelset: ``roll`` (rad, about X), ``z`` (m, Z down: the axle
-centre's vertical position minus the nominal radius, so the rise is ``-z``).
+``r2``, ``angle2``. Where the rigid contact jumps onto the flange with two local minima
+of the gap (two-point contact), the wheel's zones (:mod:`railmbs.contact.zones`): the
+same columns of the tread zone's and the flange zone's own least gap, ``r_t``,
+``angle_t``, ``s_t``, ``u_t``, ``Y_t``, ``kwx_t``, ``kwy_t``, ``kry_t``, ``gap_t`` (its
+normal gap, 0 where it is the rigid contact) and ``..._f``, each continuous across the
+takeover, and ``split`` (s of the split, m); not in the CSV. Wheelset: ``roll`` (rad,
+about X), ``z`` (m, Z down: the axle centre's vertical position minus the nominal
+radius, so the rise is ``-z``).
 """
 
 from __future__ import annotations
@@ -39,9 +45,10 @@ import numpy as np
 
 from railmbs.cachedir import atomic_write, cache_root
 from railmbs.contact.profiles import Profile, contact_range
+from railmbs.contact.zones import flange_split, zone_contact
 from railmbs.errors import ModelError
 
-CACHE_VERSION = "contact-table-1"
+CACHE_VERSION = "contact-table-3"
 """Changes whenever the algorithm's results change: part of every cache key."""
 
 WHEEL_STEP = 1e-4
@@ -487,6 +494,16 @@ def _side_detail(wheel: _Wheel, rail: _PlacedRail, y: np.ndarray, phi: np.ndarra
     out["s2"] = s2
     for name in ("u", "r", "angle"):
         out[f"{name}2"] = np.where(none, np.nan, sec[name])
+    split = flange_split(wheel.s, gap, s, out["angle"], y, SEPARATION, FLANGE_ANGLE)
+    if split is not None:
+
+        def point(si: np.ndarray) -> dict[str, np.ndarray]:
+            return _point(wheel, rail, si, y, c, sn, phi)
+
+        for zone, mask in (("t", wheel.s > split), ("f", wheel.s <= split)):
+            for k, v in zone_contact(gap, mask, wheel.s, wheel.ds, point).items():
+                out[f"{k}_{zone}"] = v
+        out["split"] = np.full_like(y, split)
     return out
 
 

@@ -54,10 +54,25 @@ receives −Sx along x and −Sy along the contact plane's lateral axis (cosγ, 
 the creep force acting at the contact (arms a across, d down from the wheelset's
 centre): the channel forces at the nominal point and the roll and yaw channels' moments
 sum to exactly that.
+**Two patches (two-point contact).** Where the table has zones (:mod:`railmbs.contact.
+zones`: the wheel profile split at the ridge between the tread and the flank contacts
+at the takeover), each wheel has a tread patch and a flange patch, each with its own
+columns (r, γ, Y_c, curvatures: the least gap of its zone, continuous in y) and its
+normal gap g_i(y) >= 0 in the rigid contact (one of the two 0 at every y, both at
+two-point contact). Patch i's approach is the expression above with its geometry, less
+its gap, δ_i = cosγ_i·(z − z0) + arm_i·(θ − θ0) − g_i, its lateral gradient less
+g_i'(y); Hertz, creepages and creep forces per patch as above, the forces and moments
+summed. Without zones (a rigid contact that never jumps onto the flange, or one that
+slides onto it continuously) the wheel has the one patch of the rigid contact, g = 0.
+(The one patch of a table whose contact jumps between two rows interpolated across the
+jump: contacts at angles between tread and flank that do not exist.) A patch that does
+not touch may sit on its zone's boundary in the concave flange root, where Hertz has no
+ellipse: its B1 is taken as at least :data:`BOUNDARY_B1`·A1 there (it carries nothing);
+a touching patch with B1 <= 0 is refused. The outputs ξ, η, δ_n are the deeper patch's.
+
 The table is piecewise linear on its uniform grid (:mod:`railmbs.model.tables`), the
-same function in every engine. Left out, for now: a second patch (two-point contact), the
-spin moment, the wheelset's pitch in the arms (a wheelset's pitch is its spin, not a
-coordinate).
+same function in every engine. Left out, for now: the spin moment, the wheelset's pitch
+in the arms (a wheelset's pitch is its spin, not a coordinate).
 """
 
 from __future__ import annotations
@@ -74,14 +89,30 @@ from railmbs.model.tables import Column, stack
 
 SIDES = {1.0: "right", -1.0: "left"}
 
-COLUMNS = ("roll0", "z0", "r", "a", "depth", "cos", "sin", "arm", "stiffness",
-           "a_per_root", "b_per_root", "c11", "c22", "c23", "d_roll0", "d_z0", "d_cos",
-           "d_arm")
-"""The columns of one wheel that the link reads (see :func:`wheel_columns`)."""
+SHARED = ("roll0", "z0", "d_roll0", "d_z0")
+"""The columns of the wheelset's rigid contact, shared by a wheel's patches."""
+
+PATCH = ("r", "a", "depth", "cos", "sin", "arm", "stiffness", "a_per_root", "b_per_root",
+         "c11", "c22", "c23", "d_cos", "d_arm")
+"""The columns of one patch (``<patch>.<name>``; see :func:`wheel_columns`)."""
+
+PATCHES = ("tread", "flange")
+"""The patches of a wheel, in order: a table without zones has the tread patch only."""
+
+ZONES = {"tread": "t", "flange": "f"}
+"""The suffix of each patch's zone in a contact table's columns (``r_t_right``)."""
+
+COLUMNS = SHARED + tuple(f"tread.{k}" for k in PATCH)
+"""The columns of a wheel of one patch (a table without zones)."""
 
 GEOMETRY = ("side", "lx", "ly", "lz")
 """Per link: σ (+1 right, −1 left) and the nominal contact point's arm from the
 wheelset's centre of mass (m)."""
+
+BOUNDARY_B1 = 0.01
+"""Where a patch does not touch in the rigid contact, its relative curvature across,
+B1, is taken as at least this fraction of A1 (its point may sit on the zone's boundary,
+in the concave flange root, where Hertz has no ellipse); it carries no force there."""
 
 
 def _column(table: Any, name: str) -> np.ndarray:
@@ -89,6 +120,24 @@ def _column(table: Any, name: str) -> np.ndarray:
         return np.asarray(table[name], dtype=float)
     except (KeyError, TypeError, IndexError):
         raise ModelError(f"contact table: no column {name!r}") from None
+
+
+def _has(table: Any, name: str) -> bool:
+    try:
+        table[name]
+    except (KeyError, TypeError, IndexError):
+        return False
+    return True
+
+
+def patches_of(columns: Mapping[str, Any]) -> tuple[str, ...]:
+    """The patches present in a wheel's columns (:data:`PATCHES` order)."""
+    return tuple(p for p in PATCHES if f"{p}.cos" in columns)
+
+
+def patch_keys(patch: str, gap: bool) -> tuple[str, ...]:
+    """The column names of one patch (with ``gap`` and ``d_gap`` where it has a gap)."""
+    return tuple(f"{patch}.{k}" for k in PATCH + (("gap", "d_gap") if gap else ()))
 
 
 def wheel_columns(table: Any, side: float, shear_modulus: float, poisson: float,
@@ -100,7 +149,9 @@ def wheel_columns(table: Any, side: float, shear_modulus: float, poisson: float,
     table : mapping or ContactTable
         Columns by name (SI: m, rad, 1/m): ``y`` (uniform grid), ``roll``, ``z`` and per
         wheel ``r_<side>``, ``angle_<side>``, ``Y_<side>``, ``kwx_<side>``,
-        ``kwy_<side>``, ``kry_<side>`` (:class:`railmbs.contact.geometry.ContactTable`).
+        ``kwy_<side>``, ``kry_<side>`` (:class:`railmbs.contact.geometry.ContactTable`);
+        where the table has zones, the same per zone (``r_t_<side>``, ``r_f_<side>``,
+        ...) and their gaps ``gap_t_<side>``, ``gap_f_<side>``.
     side : float
         +1 (right wheel) or −1 (left).
     shear_modulus : float, Pa
@@ -118,46 +169,61 @@ def wheel_columns(table: Any, side: float, shear_modulus: float, poisson: float,
     Returns
     -------
     dict of Column
-        :data:`COLUMNS`: ``roll0`` (rad), ``z0`` (m, the table's z less its value at
-        y = 0: the nominal geometry, q = 0, is the centred wheelset's rigid contact),
-        ``r`` (m), ``a`` = Y_c − y (m),
-        ``depth`` = r + a·roll0 (m), ``cos``, ``sin`` of γ, ``arm`` = a·cosγ − σ·d·sinγ
-        (m), the Hertz/Kalker constants of :func:`railmbs.contact.creep.patch_constants`,
-        and ``d_roll0``, ``d_z0``, ``d_cos``, ``d_arm``, their derivatives by y at the grid
-        points (rad/m, -, 1/m, -).
+        :data:`SHARED`: ``roll0`` (rad), ``z0`` (m, the table's z less its value at
+        y = 0: the nominal geometry, q = 0, is the centred wheelset's rigid contact) and
+        ``d_roll0``, ``d_z0`` (their derivatives by y at the grid points, rad/m, -); per
+        patch (``tread.``, and ``flange.`` where the table has zones) :data:`PATCH`:
+        ``r`` (m), ``a`` = Y_c − y (m), ``depth`` = r + a·roll0 (m), ``cos``, ``sin`` of
+        γ, ``arm`` = a·cosγ − σ·d·sinγ (m), the Hertz/Kalker constants of
+        :func:`railmbs.contact.creep.patch_constants`, ``d_cos``, ``d_arm`` (1/m, -),
+        and with zones ``gap`` (m, the patch's normal gap in the rigid contact) and
+        ``d_gap`` (-).
     """
     from railmbs.contact.creep import patch_constants
 
     name = SIDES[float(side)]
     y = _column(table, "y")
+    dx = (y[-1] - y[0]) / (y.size - 1) if y.size > 1 else 1.0
     roll, z = _column(table, "roll"), _column(table, "z")
     z = z - np.interp(0.0, y, z)      # from the centred rigid contact: q = 0 touches
-    r, angle = _column(table, f"r_{name}"), _column(table, f"angle_{name}")
-    rolling = r
+    values = {"roll0": roll, "z0": z}
+    shift = 0.0
     if radius is not None:          # the centred wheelset rolls without slip
-        centred = 0.5 * sum(float(np.interp(0.0, y, _column(table, f"r_{n}")))
-                            for n in SIDES.values())
-        rolling = r - centred + radius
-    a = _column(table, f"Y_{name}") - y
-    a1 = 0.5 * _column(table, f"kwx_{name}")
-    b1 = 0.5 * (_column(table, f"kwy_{name}") + _column(table, f"kry_{name}"))
-    bad = np.flatnonzero(~((a1 > 0.0) & (b1 > 0.0)))
-    if bad.size:
-        raise ModelError(f"contact table, {name} wheel: relative curvatures A1, B1 must be "
-                         f"> 0 for Hertz (conformal or concave contact at y = "
-                         f"{y[bad[0]] * 1e3:.3f} mm: A1 = {a1[bad[0]]:.4g}, "
-                         f"B1 = {b1[bad[0]]:.4g} 1/m)")
-    depth = r + a * roll
-    cos, sin = np.cos(angle), np.sin(angle)
-    values = {"roll0": roll, "z0": z, "r": rolling, "a": a, "depth": depth, "cos": cos, "sin": sin,
-              "arm": a * cos - side * depth * sin}
-    values.update(patch_constants(a1, b1, shear_modulus, poisson))
+        shift = radius - 0.5 * sum(float(np.interp(0.0, y, _column(table, f"r_{n}")))
+                                   for n in SIDES.values())
+    zoned = _has(table, f"gap_t_{name}") and _has(table, f"gap_f_{name}")
+    for patch in (PATCHES if zoned else PATCHES[:1]):
+        tail = f"_{ZONES[patch]}_{name}" if zoned else f"_{name}"
+        r, angle = _column(table, f"r{tail}"), _column(table, f"angle{tail}")
+        a = _column(table, f"Y{tail}") - y
+        gap = _column(table, f"gap{tail}") if zoned else np.zeros_like(y)
+        a1 = 0.5 * _column(table, f"kwx{tail}")
+        b1 = 0.5 * (_column(table, f"kwy{tail}") + _column(table, f"kry{tail}"))
+        touching = gap <= 1e-6
+        bad = np.flatnonzero(touching & ~((a1 > 0.0) & (b1 > 0.0)))
+        if bad.size:
+            raise ModelError(f"contact table, {name} wheel: relative curvatures A1, B1 must "
+                             f"be > 0 for Hertz (conformal or concave contact at y = "
+                             f"{y[bad[0]] * 1e3:.3f} mm: A1 = {a1[bad[0]]:.4g}, "
+                             f"B1 = {b1[bad[0]]:.4g} 1/m)")
+        b1 = np.where(touching, b1, np.maximum(b1, BOUNDARY_B1 * a1))
+        depth = r + a * roll
+        cos, sin = np.cos(angle), np.sin(angle)
+        own = {"r": r + shift, "a": a, "depth": depth, "cos": cos, "sin": sin,
+               "arm": a * cos - side * depth * sin}
+        own.update(patch_constants(a1, b1, shear_modulus, poisson))
+        if zoned:
+            own["gap"] = gap
+        values.update({f"{patch}.{k}": v for k, v in own.items()})
     # derivatives by y at the grid points (central differences, one-sided at the ends),
     # tabulated as the rest: a continuous ∂δ_n/∂y (module docstring)
-    dx = (y[-1] - y[0]) / (y.size - 1)
-    for k in ("roll0", "z0", "cos", "arm"):
-        values[f"d_{k}"] = np.gradient(values[k], dx)
-    return {k: Column.of(y, values[k], f"contact table column {k}") for k in COLUMNS}
+    for k in [k for k in values if k.split(".")[-1] in ("roll0", "z0", "cos", "arm", "gap")]:
+        head, _, tail = k.rpartition(".")
+        values[f"{head}.d_{tail}" if head else f"d_{tail}"] = np.gradient(values[k], dx)
+    keys = list(SHARED)
+    for patch in (PATCHES if zoned else PATCHES[:1]):
+        keys += patch_keys(patch, zoned)
+    return {k: Column.of(y, values[k], f"contact table column {k}") for k in keys}
 
 
 @dataclass(frozen=True, eq=False)
@@ -278,7 +344,7 @@ class ProfileContactLaw(ForceLaw):
     def fingerprint(self, side: float) -> list:
         """What of the law the compiled code depends on (for the code cache)."""
         return [type(self.creep_law), self.creep_law.params(),
-                [self.columns(side)[k].digest() for k in COLUMNS]]
+                [(k, c.digest()) for k, c in self.columns(side).items()]]
 
 
 def _table_of(table: Any, radius: float) -> Any:
@@ -304,8 +370,24 @@ def _table_of(table: Any, radius: float) -> Any:
 
 
 def stacked_columns(laws: list[ProfileContactLaw], sides: list[float]) -> dict[str, Column]:
-    """The columns of several links, stacked (one row per link) for numpy."""
-    return {k: stack([law.columns(s)[k] for law, s in zip(laws, sides)]) for k in COLUMNS}
+    """The columns of several links, stacked (one row per link) for numpy; a wheel with
+    fewer patches than another gets theirs as copies of its tread patch that never touch
+    (gap 1 m)."""
+    cols = [law.columns(s) for law, s in zip(laws, sides)]
+    keys = list(dict.fromkeys(k for c in cols for k in c))
+    out = {}
+    for k in keys:
+        parts = []
+        for c in cols:
+            if k in c:
+                parts.append(c[k])
+                continue
+            ref = c[f"tread.{k.split('.')[-1]}"] if not k.endswith("gap") else c["tread.cos"]
+            values = (np.full_like(ref.values, 1.0) if k == "flange.gap" else
+                      np.zeros_like(ref.values) if k.endswith("gap") else ref.values)
+            parts.append(Column(ref.x0, ref.dx, values, ref.last))
+        out[k] = stack(parts)
+    return out
 
 
 def contact_forces(p: Mapping[str, Any], creep: type, cp: Mapping[str, Any],
@@ -320,7 +402,8 @@ def contact_forces(p: Mapping[str, Any], creep: type, cp: Mapping[str, Any],
     creep : type
         The creep law's class; ``cp`` its parameters.
     columns : mapping of Column
-        :data:`COLUMNS` of the wheel(s).
+        The wheel(s)' columns (:func:`wheel_columns`): the shared ones and those of each
+        patch.
     delta : tuple
         Δ of the channels (x, y, z, roll, yaw): m, m, m, rad, rad.
     rate : tuple
@@ -337,9 +420,11 @@ def contact_forces(p: Mapping[str, Any], creep: type, cp: Mapping[str, Any],
     Returns
     -------
     forces : tuple of 5
-        S of the channels x, y, z (N) and roll, yaw (N·m); the wheel receives −S.
+        S of the channels x, y, z (N) and roll, yaw (N·m), summed over the patches; the
+        wheel receives −S.
     outputs : tuple of 3
-        ξ (-), η (-) and the normal approach δ_n (m), stored as the x, y, z channels' Δ.
+        ξ (-), η (-) and the normal approach δ_n (m) of the patch of the larger approach,
+        stored as the x, y, z channels' Δ.
     """
     from railmbs.contact.creep import patch_from_approach
 
@@ -352,35 +437,51 @@ def contact_forces(p: Mapping[str, Any], creep: type, cp: Mapping[str, Any],
     def col(name: str) -> Any:
         return ops.table(y, columns[name])
 
-    cos, sin, a, depth = col("cos"), col("sin"), col("a"), col("depth")
-    height, arm, tilt = dz - ly * droll - col("z0"), col("arm"), droll - col("roll0")
-    approach = cos * height + arm * tilt
-    # ∂δ_n/∂y with the columns' derivatives at the grid points interpolated (continuous;
-    # the normal force is −N·∇δ_n; on the rigid contact ∂δ_n/∂y = σ·sin γ)
-    across_gradient = (col("d_cos") * height - cos * col("d_z0") + col("d_arm") * tilt
-                       - arm * col("d_roll0"))
-    row = {k: col(k) for k in ("stiffness", "a_per_root", "b_per_root", "c11", "c22", "c23")}
-    patch = patch_from_approach(row, approach, speed, ops)
-    normal = patch.normal
+    height, tilt = dz - ly * droll - col("z0"), droll - col("roll0")
+    d_z0, d_roll0 = col("d_z0"), col("d_roll0")
     plain_zero = isinstance(rail_rate, (int, float)) and rail_rate == 0.0
     yaw = dyaw if plain_zero else dyaw - rail_rate / speed
-    xi = rx / speed - (col("r") - r0) / r0
-    eta = (ry / speed - yaw) / cos
-    spin = sigma * sin / r0 - cos * ryaw / speed
-    sx, sy = creep._evaluate(cp, xi, eta, spin, patch, ops)
-    sx, sy = sx * creep_on, sy * creep_on
-    fx = -sx                                  # on the wheel
-    fy_creep, fz_creep = -sy * cos, sigma * sy * sin
-    fy = -normal * across_gradient + fy_creep
-    fz = -normal * cos + fz_creep
-    # the moments about the wheelset's centre: the normal force's roll moment is −N·arm
-    # (its gradient in θ), the creep force's that of its line through the contact; the
-    # channels' forces act at the engine's arm r = L + ω×L, the moments make up the rest
+    # the channels' forces act at the engine's arm r = L + ω×L
     arm_y, arm_z = ly - droll * lz + dyaw * lx, lz + droll * ly
-    roll_moment = (-normal * arm + a * fz_creep - depth * fy_creep
-                   - (arm_y * fz - arm_z * fy))
-    yaw_moment = -(a - arm_y) * fx
-    return (-fx, -fy, -fz, -roll_moment, -yaw_moment), (xi, eta, approach)
+    fx = fy = fz = moment = yaw_moment = 0.0
+    outputs = None
+    for patch in patches_of(columns):
+        def pc(name: str) -> Any:
+            return col(f"{patch}.{name}")
+
+        cos, sin, a, depth, arm = pc("cos"), pc("sin"), pc("a"), pc("depth"), pc("arm")
+        approach = cos * height + arm * tilt
+        # ∂δ_n/∂y with the columns' derivatives at the grid points interpolated
+        # (continuous; the normal force is −N·∇δ_n; on the rigid contact ∂δ_n/∂y = σ·sinγ)
+        gradient = pc("d_cos") * height - cos * d_z0 + pc("d_arm") * tilt - arm * d_roll0
+        if f"{patch}.gap" in columns:
+            approach = approach - pc("gap")
+            gradient = gradient - pc("d_gap")
+        row = {k: pc(k) for k in ("stiffness", "a_per_root", "b_per_root", "c11", "c22",
+                                  "c23")}
+        contact = patch_from_approach(row, approach, speed, ops)
+        normal = contact.normal
+        xi = rx / speed - (pc("r") - r0) / r0
+        eta = (ry / speed - yaw) / cos
+        spin = sigma * sin / r0 - cos * ryaw / speed
+        sx, sy = creep._evaluate(cp, xi, eta, spin, contact, ops)
+        sx, sy = sx * creep_on, sy * creep_on
+        fy_creep, fz_creep = -sy * cos, sigma * sy * sin
+        fx = fx - sx                          # on the wheel
+        fy = fy - normal * gradient + fy_creep
+        fz = fz - normal * cos + fz_creep
+        # about the wheelset's centre: the normal force's roll moment is −N·arm (its
+        # gradient in θ), the creep force's that of its line through the contact
+        moment = moment - normal * arm + a * fz_creep - depth * fy_creep
+        yaw_moment = yaw_moment + (a - arm_y) * sx
+        if outputs is None:
+            outputs = (xi, eta, approach)
+        else:                                 # the deeper patch's
+            w = ops.step(approach - outputs[2])
+            outputs = tuple(o + w * (v - o) for o, v in zip(outputs, (xi, eta, approach)))
+    # the moments the channels' forces make at their arms are taken off
+    roll_moment = moment - (arm_y * fz - arm_z * fy)
+    return (-fx, -fy, -fz, -roll_moment, -yaw_moment), outputs
 
 
 LAWS["profile_contact"] = ProfileContactLaw
