@@ -51,20 +51,23 @@ SOLVERS = {"generalized-alpha": exu.DynamicSolverType.GeneralizedAlpha,
            "rk44": exu.DynamicSolverType.RK44}
 """Exudyn solvers by railmbs name (``default`` is generalized-alpha)."""
 
-NEWTON_TOLERANCE = 1e-4
+NEWTON_TOLERANCE = 1e-3
 """Relative Newton tolerance of the dynamic solvers (residual over the step's initial
 residual).
 
-Measured against 1e-8 at the same step (railmbs.crosscheck.compare, relative RMS of
-each of the 72 coordinates, 1 s at 20 m/s): the loaded gondola on ORE B176 low track
-at dt 1e-3 max 3.1e-5, median 2.5e-6, and at dt 1e-4 max 3.6e-5, median 3.3e-6; the
-empty gondola on FRA class 4 max 4.3e-5, median 4.0e-6; the loaded one there max
-1.0e-4, median 5.1e-6. The error of the step dt 1e-3 itself (against dt 1e-4) is
-2e-3 to 1e-2 (max) in these runs and does not change in the second digit. Newton
-iterations a step: 5.75 -> 3.14 (loaded, ORE), 7.1 -> 5.0 (empty, FRA 4), against
-1e-6. (1e-3 would save another quarter of the iterations but moves the motion by
-3.9e-4 to 7.4e-4 against 1e-8, up to 8 % of the step error at dt 1e-3.)
-"""
+Measured at the default step 5e-4 s (loaded gondola, 2 s from statics at 20 m/s on ORE
+B176 low, against Exudyn's generalized-alpha at 5e-5 s with 1e-6; 72 coordinates, worst /
+median relative RMS): 1e-4 7.449e-3 / 2.68e-4, **1e-3 7.468e-3 / 3.53e-4**, the car body's
+accelerations 0.25-1.15 % RMS apart from the reference at both (y 1.00e-2 / 1.03e-2); Newton
+iterations a step 3.12 -> 1.67, run CPU 3.28 -> 2.40 s (validation/bench_exudyn_levers.py,
+load 16). (At dt 1e-3 against 1e-8, 1e-4 moved the motion by 3.1e-5 to 1.0e-4, 1e-3 by
+3.9e-4 to 7.4e-4: loaded and empty gondola, ORE B176 and FRA class 4.)"""
+
+MODIFIED_NEWTON_CONTRACTIVITY = 0.8
+"""Exudyn's modified Newton recomputes the Jacobian once an iteration shrinks the residual
+by less than this factor (its default 0.5). A train's Newton takes as many iterations as its
+slowest car: in 300 steps of 1 ms at NEWTON_TOLERANCE 1e-3, one loaded gondola 509 iterations
+and 1 Jacobian at either factor, eight coupled ones 649 and 6 at 0.5, 667 and 1 at 0.8."""
 
 DEFAULT_DT = 5e-4
 """s: Exudyn's generalized-alpha step when a run names none (both Exudyn engines), chosen
@@ -100,6 +103,7 @@ def _settings(dt: float, duration: float, output_interval: float) -> exu.Simulat
         newton.maxIterations = 25
     # Relative Newton tolerance of a time step (see NEWTON_TOLERANCE); statics keep 1e-8.
     s.timeIntegration.newton.relativeTolerance = NEWTON_TOLERANCE
+    s.timeIntegration.newton.modifiedNewtonContractivity = MODIFIED_NEWTON_CONTRACTIVITY
     s.staticSolver.newton.relativeTolerance = 1e-8
     s.timeIntegration.generalizedAlpha.spectralRadius = SPECTRAL_RADIUS
     s.timeIntegration.explicit.eliminateConstraints = True
