@@ -5,6 +5,7 @@
 
     python3 validation/bench_exudyn_levers.py [--duration 2] [--repeats 3] [--json out.json]
     python3 validation/bench_exudyn_levers.py --command 2    # railmbs simulate, 10 s, end to end
+    python3 validation/bench_exudyn_levers.py --profiles 2 --duration 0.5   # on profiles
 
 Case: validation/bench.py's (the loaded gondola at 20 m/s on ORE B176 low, from
 statics), Exudyn's generalized-alpha at its default step, output every 1 ms. Each
@@ -40,11 +41,14 @@ VARIANTS: dict[str, dict[str, object]] = {
     "baseline": {"locks.GROUPED_LOCKS": False},
     "grouped-locks": {"locks.GROUPED_LOCKS": True},
     "no-link-sensors": {"locks.GROUPED_LOCKS": False, "diagnostic": "no_link_sensors"},
+    "newton-1e-4": {"locks.GROUPED_LOCKS": False, "solve.NEWTON_TOLERANCE": 1e-4},
 }
 """Variant name → module constants of railmbs.engines.exudyn it sets
 (``module.NAME``: value). ``no-link-sensors`` is a diagnostic, no lever: the link
 channels' sensors left out (the channels reported as zeros), the most recording
-them at the output times could save (lever 3 of issue 20)."""
+them at the output times could save (lever 3 of issue 20). ``newton-1e-4``: the relative
+Newton tolerance before 2026-12-21 (the default is 1e-3 since: 3.12 -> 1.67 iterations a
+step, the accuracy against the fine reference unchanged, see solve.NEWTON_TOLERANCE)."""
 
 TIMERS = ("total", "ODE2RHS", "AERHS", "reactionForces", "writeSolution", "python",
           "newtonIncrement", "factorization", "massMatrix", "totalJacobian")
@@ -203,6 +207,88 @@ def simulate_command(duration: float, repeats: int) -> dict:
             "cpu_s_median": statistics.median(r["cpu_s"] for r in rows)}
 
 
+PROFILE_VEHICLE = ROOT / "vehicles" / "gondola_loaded_profiles.yaml"
+"""The loaded gondola on its wheel and rail profiles (issue 23's Exudyn target)."""
+
+PROFILE_WORKER = """
+import json, sys, time
+sys.path.insert(0, {root!r}); sys.path.insert(0, {validation!r})
+import exudyn as exu
+import bench, railmbs
+from railmbs import RunSettings, load_track, simulate
+from railmbs.engines.exudyn import solve as S
+cap = {{}}
+class Capturing(S.ExudynModel):
+    def __init__(self, *a, **k):
+        super().__init__(*a, **k)
+        cap["xm"] = self
+S.ExudynModel = Capturing
+model, track = railmbs.load({vehicle!r}), load_track(bench.TRACK)
+spent = {{}}
+plain = S._solve
+def timed(what, call):
+    c = time.process_time()
+    plain(what, call)
+    spent[what] = spent.get(what, 0.0) + time.process_time() - c
+S._solve = timed
+c0 = time.process_time()
+simulate(model, RunSettings({duration}, S.DEFAULT_DT, 1e-3, bench.SPEED, "exudyn", symbolic=True),
+         track)
+cpu = time.process_time() - c0
+xm = cap["xm"]
+it = xm.mbs.sys["dynamicSolver"].it
+wheel = next(c[0] for c in xm.connectors if c[1] == "springForceTorqueUserFunction"
+             and any(n.endswith("_wheel_R") or n.endswith("_wheel_L") for n in c[2]))
+best = float("inf")
+for _ in range(7):                   # one evaluation of a wheel's user function (ForceLocal)
+    c = time.process_time()
+    for _ in range(100):
+        xm.mbs.GetObjectOutput(wheel, exu.OutputVariableType.ForceLocal)
+    best = min(best, (time.process_time() - c) / 100)
+text = str(next(c[3] for c in xm.connectors if c[0] == wheel))
+print(json.dumps({{"cpu_s": cpu, "dynamic_cpu_s": spent.get("dynamic solver"),
+                  "newton_iterations": it.newtonStepsCount,
+                  "jacobian_updates": it.newtonJacobiCount,
+                  "wheel_evaluation_us": best * 1e6,
+                  "wheel_expanded_ifthenelse": text.count("IfThenElse(")}}))
+"""
+
+
+def profiles(duration: float, repeats: int) -> dict:
+    """Exudyn (symbolic user functions, generalized-alpha at its default step) on the loaded
+    gondola on profiles, ``duration`` s on the bench's track from statics: CPU of the
+    dynamic solve per simulated second (target: at most 1, issue 23), Newton counts, and
+    the CPU cost of one evaluation of one wheel's user function (best of 7 x 100)."""
+    rows = []
+    for r in range(repeats):
+        code = PROFILE_WORKER.format(root=str(ROOT), validation=str(ROOT / "validation"),
+                                     vehicle=str(PROFILE_VEHICLE), duration=duration)
+        load = os.getloadavg()[0]
+        p = subprocess.run(["nice", sys.executable, "-c", code], capture_output=True,
+                           text=True, cwd=ROOT)
+        if p.returncode != 0:
+            rows.append({"error": (p.stderr.strip().splitlines() or ["?"])[-1]})
+            continue
+        row = {**json.loads(p.stdout.strip().splitlines()[-1]), "load_average": load}
+        row["dynamic_cpu_per_simulated_s"] = row["dynamic_cpu_s"] / duration
+        rows.append(row)
+        print(f"  profiles {duration:g} s: dynamic solve CPU {row['dynamic_cpu_s']:.2f} s "
+              f"({row['dynamic_cpu_per_simulated_s']:.2f} s per simulated s), whole run "
+              f"{row['cpu_s']:.2f} s; {row['newton_iterations']} Newton iterations, "
+              f"{row['jacobian_updates']} Jacobians; one wheel evaluation "
+              f"{row['wheel_evaluation_us']:.0f} us ({row['wheel_expanded_ifthenelse']} "
+              f"IfThenElse nodes expanded); load {load:.1f}", flush=True)
+    ok = [r for r in rows if "error" not in r]
+    out: dict = {"vehicle": str(PROFILE_VEHICLE.relative_to(ROOT)), "duration_s": duration,
+                 "rows": rows}
+    if ok:
+        out["dynamic_cpu_per_simulated_s_median"] = statistics.median(
+            r["dynamic_cpu_per_simulated_s"] for r in ok)
+        out["wheel_evaluation_us_median"] = statistics.median(
+            r["wheel_evaluation_us"] for r in ok)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--duration", type=float, default=2.0, help="simulated time, s")
@@ -213,10 +299,19 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--command", type=int, default=0, metavar="N",
                     help="only time `railmbs simulate` of the case (10 s) N times and add "
                          "the runs to the JSON's")
+    ap.add_argument("--profiles", type=int, default=0, metavar="N",
+                    help="only run Exudyn on the profile gondola (--duration s) N times and "
+                         "put the figures in the JSON's 'profiles'")
     ap.add_argument("--worker", default=None, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.worker:
         print(json.dumps(worker(json.loads(args.worker))))
+        return 0
+    if args.profiles:
+        path = Path(args.json)
+        out = json.loads(path.read_text()) if path.exists() else {}
+        out["profiles"] = profiles(args.duration, args.profiles)
+        path.write_text(json.dumps(out, indent=1) + "\n")
         return 0
     if args.command:
         path = Path(args.json)
@@ -232,7 +327,11 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         out = study(args.duration, args.repeats, args.variants.split(","), tmp)
     out["load_average_at_end"] = list(os.getloadavg())
-    Path(args.json).write_text(json.dumps(out, indent=1) + "\n")
+    path = Path(args.json)
+    kept = json.loads(path.read_text()) if path.exists() else {}
+    # the command's and the profiles' figures are kept (their own options write them)
+    out = {**{k: kept[k] for k in ("simulate_command", "profiles") if k in kept}, **out}
+    path.write_text(json.dumps(out, indent=1) + "\n")
     print(json.dumps(out["summary"], indent=1))
     return 0
 
