@@ -16,7 +16,12 @@ of 2026-12-13 (4fbf958, the 8.6 of its report) and of 2026-12-21 (the 13.4 of
 2026-12-15's) gave the same CPU-time ratio, 17.3 / 16.7 and 18.0 / 18.1 (0.5 s runs,
 load 11-15): no regression of the code between them. What makes t8/t1 exceed 8 is
 the train's Newton work: in 300 steps 778 iterations and 1 Jacobian update for one car,
-1047 and 10 for eight (the same counts at both commits, ±8 %).
+1047 and 10 for eight (the same counts at both commits, ±8 %). Eight cars without their
+couplers take exactly these counts too (1047 and 10): not the couplers, but one Newton for
+all cars, which iterates until the slowest car has converged and refreshes the Jacobian for
+all when one car's convergence slows. Since 2026-12-21 (relative tolerance 1e-3,
+contractivity 0.8, railmbs.engines.exudyn.solve) 1 s: one car 1991 iterations and 1
+Jacobian, eight 2401 and 1: Newton work 9.1 x one car's (:func:`newton_work`).
 """
 
 from __future__ import annotations
@@ -71,6 +76,15 @@ def run(cars: int, duration: float, dt: float) -> dict:
     return {**json.loads(p.stdout.strip().splitlines()[-1]), "load_average": load}
 
 
+def newton_work(big: dict, one: dict, steps: int) -> float:
+    """t(N)/t(1) that the Newton work alone gives: a step evaluates the residual once and
+    once more a Newton iteration, every evaluation costs one car's worth per car (the
+    Jacobian updates, 15 iterations' worth each, are left out). Deterministic: the counts
+    do not depend on the load, the times do."""
+    return (big["cars"] * (big["newton_iterations"] + steps)
+            / (one["newton_iterations"] + steps))
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--cars", default="1,8", help="train sizes (default 1,8)")
@@ -108,7 +122,10 @@ def main(argv: list[str] | None = None) -> int:
         report.update(ratio_cars=max(by), ratio_wall=big["wall_s"] / by[1]["wall_s"],
                       ratio_cpu=big["cpu_s"] / by[1]["cpu_s"],
                       ratio_newton_per_car=big["newton_iterations"] / by[1]["newton_iterations"],
-                      ratio_jacobians=big["jacobian_updates"] / max(by[1]["jacobian_updates"], 1))
+                      ratio_jacobians=big["jacobian_updates"] / max(by[1]["jacobian_updates"], 1),
+                      ratio_newton_work=newton_work(big, by[1], round(args.duration / args.dt)))
+        print(f"t{max(by)}/t1 of the Newton work (residual evaluations x cars): "
+              f"{report['ratio_newton_work']:.2f}", flush=True)
         print(f"t{max(by)}/t1: wall {report['ratio_wall']:.1f}, CPU {report['ratio_cpu']:.1f}; "
               f"Newton iterations x{report['ratio_newton_per_car']:.2f} per car, Jacobian "
               f"updates x{report['ratio_jacobians']:.0f}")
