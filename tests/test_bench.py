@@ -103,3 +103,25 @@ def test_bench_quick(tmp_path):
     for r in rep["scaling"]["engines"]["exudyn-symbolic"]["rows"]:
         assert r["newton"]["newton_iterations"] >= r["newton"]["steps"] >= 1, r
     assert all(t["met"] in (True, False) for t in rep["target_results"])
+
+
+def test_bench_startup_reports_every_phase(tmp_path):
+    """validation/bench_startup.py (issue 20): each solver with and without the bytecode
+    cache, wall and CPU, and the CPU of every phase; the phases add up to no more than
+    the process."""
+    out = tmp_path / "startup.json"
+    p = subprocess.run([sys.executable, str(ROOT / "validation" / "bench_startup.py"),
+                        "--repeats", "1", "--duration", "0.05", "--json", str(out)],
+                       capture_output=True, text=True, cwd=ROOT, timeout=600)
+    assert p.returncode == 0, p.stderr
+    rep = json.loads(out.read_text())
+    assert [(r["solver"], r["bytecode"]) for r in rep["runs"]] == [
+        ("default", True), ("default", False), ("implicit", True), ("implicit", False)]
+    for r in rep["runs"]:
+        assert _positive(r["wall_s"]) and _positive(r["cpu_s"])
+        ph = r["phases_least_cpu_s"]
+        for k in ("imports", "load vehicle", "load track", "compiled code from the cache",
+                  "statics", "integration", "outputs", "write results.npz", "process"):
+            assert _positive(ph[k]), (k, ph)
+        parts = sum(v for k, v in ph.items() if k not in ("command after imports", "process"))
+        assert parts <= ph["process"] * 1.001
