@@ -26,7 +26,7 @@ from railmbs.engines.ga_reference import for_compiled
 from railmbs.engines.implicit import first_rates
 from railmbs.engines.integrate import static_equilibrium
 from railmbs.engines.statics import static_states
-from railmbs.errors import RunFailedError
+from railmbs.errors import ModelError
 from railmbs.track import load_track
 from railmbs import Body, Link, MaxwellLaw, Model, StickSlipLaw
 from test_stateful import C_STICK, K_STICK, Drive, belt_run, maxwell_error
@@ -134,13 +134,33 @@ def test_valid_stick_gondola_implicit_at_its_default_step_agrees_with_fine_rk4()
 
 
 
-def test_invalid_implicit_ideal_element_without_solution_named():
-    # an ideal stick-slip element (c_s = 0) whose limit follows another link's force:
-    # the implicit equations of a step have no solution once it sits on the limit (its
-    # slip rate jumps between 0 and Δ'); the failure names the link and the ways out
-    from test_stateful import _cases_model
-    with pytest.raises(RunFailedError, match=r"wedge have stick_damping 0.*"
-                                                     r"--solver rk4"):
-        simulate(_cases_model(), RunSettings(duration=0.3, dt=1e-4, output_interval=1e-3,
-                                             speed=1.0, solver="implicit", start="nominal"),
-                 Drive(0.01, 0.1))
+@pytest.mark.parametrize("case", ["loop", "normal_link"])
+def test_invalid_implicit_ideal_element_refused(case):
+    # an ideal stick-slip element (c_s = 0): its slip rate jumps between 0 and Δ' with
+    # the state, and at an onset of slip inside a step the implicit step has no
+    # solution (unrefused, both cases failed there, even in 16 sub-steps)
+    from test_stateful import _cases_model, loop_model
+    model = loop_model(1000.0) if case == "loop" else _cases_model()
+    with pytest.raises(ModelError, match=r"stick-slip link\(s\) wedge have stick_damping 0.*"
+                                         r"--solver rk4"):
+        simulate(model, RunSettings(duration=0.3, dt=1e-4, output_interval=1e-3, speed=1.0,
+                                    solver="implicit", start="nominal"), Drive(0.01, 0.5))
+
+
+def test_valid_implicit_elastic_plastic_loop_as_the_limit_of_stick_damping():
+    # the loop of test_stateful.py with c_s = k_s·1e-5 s: the element is the ideal one
+    # but for its stick damping, whose share of the force, c_s·Δ' <= c_s·A·Ω = 1.3e-4·T
+    # here, moves the dissipation by that order: 4·T·(A − T/k_s) within 1e-3, and the
+    # force never passes T (the slip state relaxes in 1e-5 s, stiff at h = 1e-4 s:
+    # generalized-α damps it)
+    from test_stateful import loop_model
+    big_t, amp = 1000.0, 0.01
+    res = simulate(loop_model(big_t, damping=K_STICK * 1e-5),
+                   RunSettings(duration=1.0, dt=1e-4, output_interval=1e-4, speed=1.0,
+                               solver="implicit", start="nominal"), Drive(amp, 0.5))
+    cycle = res.time >= 0.5 - 1e-12
+    d, f = res.link_deformation("wedge")[cycle], res.link_force("wedge")[cycle]
+    a_d = 0.5 * (d.max() - d.min())
+    assert np.max(np.abs(res.link_force("wedge"))) <= big_t * (1.0 + 1e-12)
+    energy = np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(d))
+    assert energy == pytest.approx(4.0 * big_t * (a_d - big_t / K_STICK), rel=1e-3)

@@ -17,7 +17,7 @@ from railmbs.engines.base import (
 from railmbs.engines.checks import DIVERGENCE_LIMIT, check_times
 from railmbs.engines.compiled import compiled
 from railmbs.engines.equations import Equations
-from railmbs.engines.implicit import SPECTRAL_RADIUS, TOLERANCE, generalized_alpha
+from railmbs.engines.implicit import SPECTRAL_RADIUS, TOLERANCE, check_states, generalized_alpha
 from railmbs.engines.statics import static_states
 from railmbs.engines.integrate import (
     results_from_states,
@@ -91,6 +91,7 @@ class EquationsEngine(Engine):
         extra = {}
         implicit = self.check_solver(settings.solver) == "implicit"
         if implicit:
+            check_states(eq)                 # before statics and the compilation
             compiled(eq, jacobian=True)      # one compilation serves statics and the run
         if settings.start == "static":
             if eq.curve is not None:

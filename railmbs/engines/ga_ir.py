@@ -209,8 +209,8 @@ class _GaEmitter:
                f"store i1 false, ptr {self.bad_slot}")
 
     def correct(self) -> None:
-        """anew −= rhs; the norm max |δa|/(|a| + 1), |δz'|/(|z'| + h) for the internal
-        states, and whether a NaN was seen."""
+        """anew −= rhs; the norm max |δx|/(|x| + 1) over x = [a, z'] and whether a NaN
+        was seen."""
         L = self.L
 
         def update(j: str) -> None:
@@ -220,10 +220,8 @@ class _GaEmitter:
             new = L.op(f"fsub double {a}, {d}")
             L.put("%anew", c, new)
             mag = L.op(f"call double @llvm.fabs.f64(double {a})")
-            unit = L.op(f"select i1 {L.op(f'icmp slt i64 {c}, {self.n}')}, double {self.one}, "
-                        f"double {self.h}")
             scaled = L.op(f"fdiv double {L.op(f'call double @llvm.fabs.f64(double {d})')}, "
-                          f"{L.op(f'fadd double {mag}, {unit}')}")
+                          f"{L.op(f'fadd double {mag}, {self.one}')}")
             nan = L.op(f"fcmp uno double {scaled}, 0.0")
             old_bad = L.op(f"load i1, ptr {self.bad_slot}")
             L.emit(f"store i1 {L.op(f'or i1 {old_bad}, {nan}')}, ptr {self.bad_slot}")

@@ -33,8 +33,20 @@ of the q' update, which is this update), A-stable, and a mode far beyond the ste
 amplification there are 0, −(1 − γ)/γ and −α_f/(1 − α_f) = −ρ∞). The unknowns are
 x = [a, z'] (N = n + n_z), the "velocities" w = [q', z], the "mass" 1 on a state's row,
 and the Newton matrix S = diag(M, I) − h·γ·κ·∂F/∂w − h²·β·κ·∂F/∂q with F = [f, g].
-The norm of a state's correction is |δz'|/(|z'| + h·1 m/s²) (its effect on z, h·γ·δz',
-weighed as a coordinate's h²·β·δa).
+The norm of a state's correction is that of an acceleration's, |δz'|/(|z'| + 1), with
+z' in m/s (rad/s). Measured on the loaded stick gondola (2 s over ORE B176 low at 20 m/s,
+h = 5e-4 s, against RK4 at 2.5e-5 s): worst / median relative RMS 8.11e-3 / 4.5e-4
+with 4.19 iterations a step if the state's norm is |δz'|/(|z'| + h·1 m/s²) (its effect
+on z weighed as a coordinate's), 8.11e-3 / 4.7e-4 with 2.52 as here: the error is the
+step's, not the iteration's.
+
+A stick–slip element without stick damping (c_s = 0, the ideal element) is refused
+(:func:`railmbs.engines.implicit.check_states`): its slip rate jumps between 0 and Δ'
+with the state, and at an onset of slip inside a step neither value is consistent with
+the state at the step's end (with z' = Δ' the element falls back below the limit, with
+0 it stays above), so the step's equations have no solution; found on the
+elastic–plastic loop, which failed at its first onset of slip with this scheme and
+with the trapezoidal rule alike.
 
 The linear algebra is dense here (LU with partial pivoting, scipy), banded without
 pivoting in the compiled code: the corrections differ by rounding.
@@ -165,8 +177,7 @@ class ReferenceGeneralizedAlpha:
                 else:
                     f = self.forces(t_next, q, v)
                 delta = scipy.linalg.lu_solve(self.lu, self.mass * a_new - f)
-                unit = np.where(np.arange(a_new.size) < self.n, 1.0, h)
-                scaled = np.abs(delta) / (np.abs(a_new) + unit)
+                scaled = np.abs(delta) / (np.abs(a_new) + 1.0)
                 a_new = a_new - delta
                 self.counters.newton_iterations += 1
                 k += 1

@@ -45,9 +45,9 @@ beside a_(n+1), z updated from them as q' is from a (generalized-α's first-orde
 second order, A-stable, ρ∞ for the stiff states too: see
 :mod:`railmbs.engines.ga_reference`); S then has N = n + n_z rows, the blocks
 ∂f/∂z, ∂g/∂q, ∂g/∂q', ∂g/∂z from the same dual-number Jacobian. A stick–slip element
-without stick damping (c_s = 0) has a slip rate discontinuous in the state: where its
-limit changes with another link's force, a step may have no solution, and the run
-fails naming it (:func:`ideal_elements_hint`).
+without stick damping (c_s = 0) has a slip rate discontinuous in the state: at an
+onset of slip a step has no solution, and such a model is refused
+(:func:`check_states`).
 
 The linear algebra is emitted too (:mod:`railmbs.engines.band`): S is banded once its
 coordinates are renumbered by reverse Cuthill–McKee (the bodies of a train couple
@@ -75,7 +75,7 @@ from railmbs.engines.band import (  # noqa: F401 - band_layout, reverse_cuthill_
 )
 from railmbs.engines.checks import check_state, failed_run
 from railmbs.engines.ga_ir import GA_ARGUMENTS, ga_ir  # noqa: F401 - GA_ARGUMENTS: public here
-from railmbs.errors import SimulationError
+from railmbs.errors import ModelError, SimulationError
 
 SPECTRAL_RADIUS = 0.8
 """ρ∞ of the generalized-α scheme: the amplification of modes far beyond the step."""
@@ -131,19 +131,25 @@ def implicit_ir(n: int, nc: int, layout: BandLayout | None = None,
 
 
 # ------------------------------------------------------------- the run
-def ideal_elements_hint(eq: Any) -> str:
-    """A hint naming the stick–slip links without stick damping (c_s = 0, the ideal
-    element), or "": their slip rate jumps between 0 and Δ' with the state, so the
-    implicit equations of a step may have no solution where the limit T changes (a
-    normal force from another link) and the element sits on the limit."""
+def check_states(eq: Any) -> None:
+    """Refuse stick–slip links without stick damping (c_s = 0, the ideal element): their
+    slip rate jumps between 0 and Δ' with the state, and at an onset of slip inside a
+    step neither is consistent with the step's end, so the implicit step has no
+    solution (:mod:`railmbs.engines.ga_reference`).
+
+    Raises
+    ------
+    ModelError
+        Naming the links."""
     names = [str(eq.channels[int(c)]) for g in eq.groups + eq.dependent_groups
              if "stick_damping" in g.params
              for c, cs in zip(g.channels, g.params["stick_damping"]) if float(cs) == 0.0]
-    if not names:
-        return ""
-    return (f" (the stick-slip link(s) {', '.join(names[:3])}{', ...' if len(names) > 3 else ''} "
-            f"have stick_damping 0, whose slip rate is discontinuous in the state: give them "
-            f"stick_damping > 0 or run with --solver rk4)")
+    if names:
+        raise ModelError(
+            f"model {eq.model.name!r}: the stick-slip link(s) {', '.join(names[:3])}"
+            f"{', ...' if len(names) > 3 else ''} have stick_damping 0, whose slip rate jumps "
+            f"with the state: the implicit solver has no solution at an onset of slip; give "
+            f"them stick_damping > 0 or run with --solver rk4")
 
 
 def first_rates(ce: Any, y: np.ndarray) -> np.ndarray:
@@ -222,6 +228,7 @@ def generalized_alpha(ce: Any, y0: np.ndarray, steps: int, every: int, dt: float
         not finite or beyond ``limit``.
     """
     eq = ce.eq
+    check_states(eq)
     n, nz = eq.n_dof, eq.n_states
     N = n + nz                             # unknowns: q'', then the states' rates z'
     tolerance = TOLERANCE if tolerance is None else tolerance
@@ -308,7 +315,7 @@ def generalized_alpha(ce: Any, y0: np.ndarray, steps: int, every: int, dt: float
                     raise SimulationError(
                         f"run of {eq.model.name!r} failed at t = {t:.6g} s: Newton's iteration of "
                         f"the implicit integrator did not converge, not even in {SUBSTEPS[-1]} "
-                        f"sub-steps of {dt / SUBSTEPS[-1]:.3g} s{ideal_elements_hint(eq)}")
+                        f"sub-steps of {dt / SUBSTEPS[-1]:.3g} s")
                 retried += 1
                 stats[2] = 1
                 if (done + step + 1) % every == 0:
