@@ -33,18 +33,22 @@ MASS = 100.0
 K_STICK = 1.0e6
 C_STICK = 2.0 * 0.1 * math.sqrt(K_STICK * MASS)      # ζ = 0.1 in stick
 HEAVY = 1.0e9        # kg: a body the link barely moves (Δ is then read from the outputs)
-LONG = {"compiled": 100.0, "implicit": 100.0, "exudyn": 10.0}
+LONG = {"compiled": 100.0, "implicit": 100.0, "exudyn": 10.0, "exudyn-ga": 10.0}
 """s, the held cases: Exudyn's Python user functions (which read its ODE1 coordinates)
 cost ~1.4 ms a step, so its run is 10 s, the equations' 100 s."""
-TRACK_SAMPLING = {"compiled": 1e-9, "implicit": 1e-9, "exudyn": 1e-9}
+TRACK_SAMPLING = {"compiled": 1e-9, "implicit": 1e-9, "exudyn": 1e-9, "exudyn-ga": 1e-9}
 """m: the equations take the track input at every RK4 stage; Exudyn once a step (at
 its middle for RK44), an error of order (Ω·dt)²·k_f·a/k_s (~1e-8 m at Ω = 2π, dt 1 ms)."""
 
-EQUATION_ENGINES = ["compiled", "implicit", "exudyn"]
+EQUATION_ENGINES = ["compiled", "implicit", "exudyn", "exudyn-ga"]
 """Engines of the exact-solution cases (the equations compiled with RK4 and with the
-implicit generalized-α, Exudyn); numpy (the reference, ~0.7 ms an evaluation)
+implicit generalized-α, Exudyn with RK44 and with generalized-alpha); numpy (the reference, ~0.7 ms an evaluation)
 runs every case's first 50 ms against the compiled code instead
 (:func:`test_valid_numpy_reference_matches_compiled`)."""
+IDEAL_ENGINES = ["compiled", "exudyn", "exudyn-ga"]
+"""Engines of the cases with an ideal stick element (c_s = 0): the implicit solver refuses
+it (its step has no solution at an onset of slip; tests/test_stateful_implicit.py runs
+the elastic–plastic loop there as the limit c_s → 0)."""
 
 
 class Drive(Track):
@@ -65,10 +69,12 @@ class Drive(Track):
 
 def run(model, duration, dt, every, engine, track=None, speed=1.0, start="nominal"):
     """Results of a run of the model (one body, its coordinate z) in an engine: the
-    equations by compiled RK4, Exudyn by RK44 (its ODE1 coordinates)."""
-    solver = {"compiled": "rk4", "implicit": "implicit", "exudyn": "rk44"}[engine]
+    equations by compiled RK4 or the implicit generalized-α, Exudyn by RK44 or its
+    generalized-alpha (its ODE1 coordinates)."""
+    solver = {"compiled": "rk4", "implicit": "implicit", "exudyn": "rk44",
+              "exudyn-ga": "generalized-alpha"}[engine]
     settings = RunSettings(duration=duration, dt=dt, output_interval=every * dt, speed=speed,
-                           engine="exudyn" if engine == "exudyn" else "equations",
+                           engine="exudyn" if engine.startswith("exudyn") else "equations",
                            solver=solver, start=start)
     return simulate(model, settings, track)
 
@@ -126,7 +132,7 @@ def test_valid_held_under_oscillating_force(engine):
 
 
 # ------------------------------------------------------------ sliding above it
-@pytest.mark.parametrize("engine", EQUATION_ENGINES)
+@pytest.mark.parametrize("engine", IDEAL_ENGINES)
 def test_valid_slides_with_analytic_acceleration(engine):
     # T = 0.5·1000 = 500 N < W = 981 N, no damping in stick: after the elastic phase
     # (z = T/k_s, a few ms) the element slides at the force T exactly (the slip state
@@ -144,18 +150,14 @@ def test_valid_slides_with_analytic_acceleration(engine):
 
 
 # ------------------------------------------------- the elastic–plastic loop
-@pytest.mark.parametrize("engine", EQUATION_ENGINES)
+@pytest.mark.parametrize("engine", IDEAL_ENGINES)
 def test_valid_elastic_plastic_loop_dissipation(engine):
     # the ground end moves by A·sin(Ωt) against a body too heavy to follow (10⁹ kg):
     # Δ ≈ −A·sin(Ωt). An elastic–perfectly-plastic element cycled between ±A_Δ (read
     # from the run) slides 2·(2·A_Δ − 2·T/k_s) a cycle and dissipates
     # ∮S dΔ = T·(slip travel) = 4·T·(A_Δ − T/k_s), and |S| never passes T.
     big_t, amp = 1000.0, 0.01
-    m = Model("loop", gravity=0.0)
-    m.add_body(Body("block", "generic", HEAVY, free=["z"]))
-    m.add_link(Link("wedge", "ground", "block", "z",
-                    StickSlipLaw(1.0, K_STICK, normal_force=big_t), track_input="vertical_left"))
-    res = run(m, 1.0, 1e-4, 1, engine, Drive(amp, 0.5))
+    res = run(loop_model(big_t), 1.0, 1e-4, 1, engine, Drive(amp, 0.5))
     t, z = res.time, res.state("wedge.slip")
     cycle = t >= 0.5 - 1e-12                       # the second cycle: past the first loading
     d, s = res.link_deformation("wedge")[cycle], res.link_force("wedge")[cycle]
@@ -169,6 +171,16 @@ def test_valid_elastic_plastic_loop_dissipation(engine):
     # pass (without stick damping z' jumps to Δ' once e has passed T): A·Ω·dt = 1.3e-5 m
     assert 0.5 * (z[cycle].max() - z[cycle].min()) == pytest.approx(
         a_d - big_t / K_STICK, abs=amp * 4.0 * math.pi * 1e-4)
+
+
+def loop_model(big_t, damping=0.0):
+    """The heavy block of the elastic–plastic loop, its stick element T = big_t (N)."""
+    m = Model("loop", gravity=0.0)
+    m.add_body(Body("block", "generic", HEAVY, free=["z"]))
+    m.add_link(Link("wedge", "ground", "block", "z",
+                    StickSlipLaw(1.0, K_STICK, normal_force=big_t, stick_damping=damping),
+                    track_input="vertical_left"))
+    return m
 
 
 # ------------------------------------------------ stick–slip on a moving belt
@@ -189,7 +201,8 @@ def test_valid_stick_slip_oscillator_on_belt(engine):
     # (ω·1e-3)²/8·v_r/ω = 1.2e-8 m of the crest. The implicit generalized-α is second
     # order and damps (ρ∞ = 0.8, a loss third order in ω·h a cycle, over ten cycles
     # of sliding): its error of the amplitude falls faster than 4× a halved step
-    # (test_stateful_implicit.py, 1e-5 m at 1 ms); bound 2e-3 of v_r/ω = 2e-5 m.
+    # (test_stateful_implicit.py, 1e-5 m at 1 ms); bound 2e-3 of v_r/ω = 2e-5 m. Exudyn's
+    # generalized-alpha (second order too, the states by the trapezoidal rule): the same.
     x_err, v_err = BELT_TOLERANCE[engine]
     t, (q, qd), (x_max, x_min, vr) = belt_run(1e-3, engine)
     late = t > t[-1] - 2.0 * math.pi / BELT_OMEGA
@@ -200,7 +213,8 @@ def test_valid_stick_slip_oscillator_on_belt(engine):
 
 BELT_OMEGA = math.sqrt(1.0e4 / MASS)
 """rad/s: ω of the belt case's sliding (k = 1e4 N/m)."""
-BELT_TOLERANCE = {"compiled": (2e-8, 1e-6), "exudyn": (2e-8, 1e-6), "implicit": (2e-5, 2e-3)}
+BELT_TOLERANCE = {"compiled": (2e-8, 1e-6), "exudyn": (2e-8, 1e-6), "implicit": (2e-5, 2e-3),
+                  "exudyn-ga": (2e-5, 2e-3)}
 """(m, -): the belt case's peaks of x and of x' (see the test)."""
 
 
@@ -229,9 +243,10 @@ def test_valid_maxwell_complex_stiffness(engine):
     #
     # RK4, RK44: to 1e-6. The implicit generalized-α integrates the state z to second
     # order: the relative error of the stiffness is about (Ω·h)²/12 (a trapezoidal
-    # rule's phase error), 3.3e-6 at h = 1e-4 s; bound (Ω·h)²/8 = 4.9e-6.
+    # rule's phase error), 3.3e-6 at h = 1e-4 s; bound (Ω·h)²/8 = 4.9e-6. So for Exudyn's
+    # generalized-alpha, whose trapezoidal rule integrates the state.
     om = 2.0 * math.pi * 10.0
-    bound = (om * 1e-4) ** 2 / 8.0 if engine == "implicit" else 1e-6
+    bound = (om * 1e-4) ** 2 / 8.0 if engine in ("implicit", "exudyn-ga") else 1e-6
     assert maxwell_error(1e-4, engine) < bound
 
 
@@ -459,12 +474,6 @@ def test_valid_crosscheck_covers_internal_states():
                                check.runs["equations"].state("wedge.slip"), rtol=0, atol=1e-10)
 
 
-def test_invalid_generalized_alpha_with_internal_states():
-    with pytest.raises(ModelError, match="use --solver rk44"):
-        simulate(held_model(4000.0), RunSettings(duration=0.01, dt=1e-3, engine="exudyn",
-                                                 solver="generalized-alpha", start="nominal"))
-
-
 # ------------------------------------------------- statics and linearisation
 def test_valid_statics_relaxes_maxwell_and_keeps_friction_stuck():
     # loaded from the unloaded state: the stick element (T = 2000 N > the 981 N it
@@ -527,7 +536,7 @@ class Circle(Track):
         return np.zeros_like(s), np.zeros_like(s)
 
 
-@pytest.mark.parametrize("engine", EQUATION_ENGINES)
+@pytest.mark.parametrize("engine", IDEAL_ENGINES)
 def test_valid_friction_circle_never_exceeded(engine):
     # the ground end of a two-direction element (y and z) moves on a circle of radius A
     # against a heavy body (Δ ≈ −u): the resultant force never exceeds T, and in the steady

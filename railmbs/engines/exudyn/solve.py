@@ -28,6 +28,7 @@ from railmbs.engines.checks import DIVERGENCE_LIMIT  # noqa: E402
 from railmbs.engines.compiled import compiled  # noqa: E402
 from railmbs.engines.equations import Equations  # noqa: E402
 from railmbs.engines.per_run import equations_for  # noqa: E402
+from railmbs.engines.exudyn.states import STATE_RELATIVE_TOLERANCE, converge_states  # noqa: E402
 from railmbs.engines.exudyn.symbolic import _InputTable  # noqa: E402
 from railmbs.engines.exudyn.translate import (  # noqa: E402
     HOLD_PASSES,
@@ -380,15 +381,10 @@ def run_model(model: Model, settings: RunSettings, track: Track,
     """The ``exudyn`` engine's run: the model translated into Exudyn, statics, dynamics
     (``progress`` called with the fraction done)."""
     stateful = _has_states(model)
-    # a model with internal states runs by default with RK44 (see the refusal below)
+    # a model with internal states runs by default with RK44; generalized-alpha when
+    # asked, its Newton iteration converging the states (states.converge_states)
     solver = _solver("rk44" if stateful and settings.solver == "default" else settings.solver)
-    if solver != exu.DynamicSolverType.RK44 and stateful:
-        raise ModelError(
-            f"model {model.name!r} has links with internal states (stick-slip friction, "
-            "Maxwell dampers); the exudyn engine carries them as ODE1 coordinates read by "
-            "Python user functions, which its generalized-alpha solver does not see at the "
-            "iterate it evaluates (measured: a Maxwell element lags by a step): use "
-            "--solver rk44 (the default for such a model)")
+    explicit = solver == exu.DynamicSolverType.RK44
     xm = ExudynModel(model, settings.speed, track, settings.symbolic)
     xm.eq.excitation.profile = speed_profile(settings)      # V(t), if any
     if xm.eq.excitation.profile is not None and xm.eq.curve is not None:
@@ -400,7 +396,8 @@ def run_model(model: Model, settings: RunSettings, track: Track,
     extra = {"exudyn": {"connectors": xm.n_connectors, "built_in_linear": xm.n_built_in,
                         "symbolic": settings.symbolic,
                         "spectral_radius": SPECTRAL_RADIUS,
-                        "newton_relative_tolerance": NEWTON_TOLERANCE,
+                        "newton_relative_tolerance": (STATE_RELATIVE_TOLERANCE if stateful
+                                                      and not explicit else NEWTON_TOLERANCE),
                         "link_channels": "the connectors' forces (their recorded inputs, "
                                          "exact marker kinematics)"}}
     if settings.start == "static":
@@ -418,7 +415,7 @@ def run_model(model: Model, settings: RunSettings, track: Track,
     if np.any(kick):
         start[xm.eq.free_mask] += kick
         xm.set_initial(start)
-    if stateful:
+    if stateful and explicit:
         # RK44 runs it (also by default, whose step is generalized-alpha's): refuse a step
         # beyond its stability limit, as the equations engine's RK4 does
         from railmbs.engines.integrate import rk4_step_limit
@@ -428,9 +425,11 @@ def run_model(model: Model, settings: RunSettings, track: Track,
                 f"dt = {settings.dt:g} s is beyond the RK44 stability limit of {model.name!r}, "
                 f"{limit.dt_max:.3g} s (the equations linearised at the start, its stick "
                 f"elements stuck; mostly {limit.coordinate}); a model with internal states "
-                f"runs by RK44 in the exudyn engine: use dt <= {limit.recommended:g} s")
+                f"runs by RK44 in the exudyn engine: use dt <= {limit.recommended:g} s or "
+                f"--solver generalized-alpha")
     s = _settings(settings.dt, settings.duration, settings.output_interval)
-    explicit = solver == exu.DynamicSolverType.RK44
+    if stateful and not explicit:
+        converge_states(s)
     _set_pre_step(xm.mbs, xm._keep, settings, progress,
                   _input_setter(xm, settings.dt, explicit, settings.duration))
     u, ud = xm.excitation(0.0)

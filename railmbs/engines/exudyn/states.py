@@ -8,8 +8,12 @@ coordinates) that reads z at the solver's current configuration; one
 inputs (Exudyn's outputs of the connector, what its user function receives) through the
 connectors' code path, the laws' ``evaluate``, which returns the states' rates.
 Measured: RK44 sees the stage it evaluates (a Maxwell oscillator against a reference
-to 1e-11); generalized-alpha does not (the state lags by a step), so only RK44 runs
-such a model. A sensor records z for the link channels.
+to 1e-11). Generalized-alpha integrates the ODE1 coordinates by the trapezoidal rule
+in its Newton iteration (EXUDYN's CSolverImplicitSecondOrder.cpp: u_T = u_0 +
+h/2·(v_0 + v_T)), second order (the Maxwell damper's complex stiffness off by
+4.46e-5, 1.11e-5, 2.79e-6 at 4e-4, 2e-4, 1e-4 s), provided its iteration converges the
+states: see :func:`converge_states`. RK44 stays the default of such a model. A sensor
+records z for the link channels.
 """
 
 from __future__ import annotations
@@ -25,6 +29,27 @@ from railmbs.engines.exudyn.channels import (OUTPUT_KINDS, _law_force, _Output,
                                              _output_forces, joint_rotation)
 from railmbs.engines.exudyn.symbolic import MathOps
 from railmbs.model.links import Link
+
+
+STATE_RELATIVE_TOLERANCE = 1e-12
+"""Exudyn's relative Newton tolerance of a generalized-alpha step of a model with
+internal states: in effect none, the absolute one (1e-4) deciding."""
+
+
+def converge_states(s: Any) -> None:
+    """Newton settings of a generalized-alpha run with internal states (the
+    ``exu.SimulationSettings`` ``s``, changed in place).
+
+    Exudyn judges convergence by the L2 norm of the whole residual over the step's
+    first (``ComputeNewtonResidual``: the ODE2 forces, N, beside the ODE1 residual
+    z' − g, m/s) and its Jacobian has no ∂f/∂z nor ∂g/∂q (the connectors read z in
+    Python): at the relative tolerance of other models (1e-4) a step stops before
+    its states have converged. Measured, an ideal stick element (c_s = 0) sliding at
+    T: its strain passed T/k_s by 95 % (0.07 % with this setting), and the
+    elastic-plastic loop's energy missed 4·T·(A − T/k_s) by more than 1e-3. With the
+    absolute tolerance alone, 1e-4 (N; m/s), every exact-solution case of
+    tests/test_stateful.py passes as with RK44."""
+    s.timeIntegration.newton.relativeTolerance = STATE_RELATIVE_TOLERANCE
 
 
 class StatesMixin:
