@@ -43,8 +43,9 @@ def converge_states(s: Any) -> None:
     Exudyn judges convergence by the L2 norm of the whole residual over the step's
     first (``ComputeNewtonResidual``: the ODE2 forces, N, beside the ODE1 residual
     z' − g, m/s) and its Jacobian has no ∂f/∂z nor ∂g/∂q (the connectors read z in
-    Python): at the relative tolerance of other models (1e-4) a step stops before
-    its states have converged. Measured, an ideal stick element (c_s = 0) sliding at
+    Python): at the relative tolerance of other models (:data:`~railmbs.engines.exudyn.
+    solve.NEWTON_TOLERANCE`) a step stops before its states have converged. Measured at
+    1e-4, an ideal stick element (c_s = 0) sliding at
     T: its strain passed T/k_s by 95 % (0.07 % with this setting), and the
     elastic-plastic loop's energy missed 4·T·(A − T/k_s) by more than 1e-3. With the
     absolute tolerance alone, 1e-4 (N; m/s), every exact-solution case of
