@@ -52,7 +52,17 @@ VEHICLES = {  # linear speeds (start, stop, step, m/s), bifurcation speeds (m/s)
     "gondola_empty_profiles": ((2.0, 60.0, 1.0), (5.0, 10.0, 15.0, 20.0, 25.0)),
     "gondola_empty_profiles_worn": ((2.0, 60.0, 1.0), (5.0, 10.0, 15.0, 20.0, 25.0)),
     "manchester_coach_profiles": ((2.0, 80.0, 1.0), (30.0, 45.0, 60.0, 75.0)),
+    # with stick–slip wedges and centre bowls (issue 24): beside the regularised files
+    "gondola_loaded_stick": ((2.0, 60.0, 1.0), (10.0, 15.0, 20.0, 25.0, 30.0, 35.0)),
+    "gondola_empty_stick": ((2.0, 60.0, 1.0), (5.0, 10.0, 15.0, 20.0, 25.0)),
 }
+STICK = ("gondola_loaded_stick", "gondola_empty_stick")
+"""Vehicles with stick–slip elements (issue 24): linearised with every element stuck (its
+stick spring k_s and damping c_s, states held where statics leaves them) and bifurcation
+runs with the elements active, in the equations engine only (Exudyn's static solver
+refuses the ODE1 states of such a model, so it has no linearisation of them; its RK44
+runs them, but far slower: the loaded one over 0.5 s of ORE B176 in 133 s wall against
+the equations' 19 s at load 6, too slow for 20 s bifurcation runs)."""
 NONLINEAR_ENGINES = {name: ("equations",) for name in VEHICLES if "_profiles" in name}
 """Whose nonlinear runs, where not both engines: on profiles Exudyn's contact user
 function (a table lookup tree per column and wheel) costs about 12 s of CPU per simulated
@@ -105,8 +115,9 @@ def _critical(entry: dict, friction: str, engine: str = "equations") -> tuple[fl
     return v, f"{v:.2f} m/s"
 
 
-def _nonlinear(entry: dict, engine: str = "equations") -> tuple[float, str]:
-    res = entry["friction_off"]["nonlinear"]["results"][engine]
+def _nonlinear(entry: dict, engine: str = "equations", friction: str = "off"
+               ) -> tuple[float, str]:
+    res = entry[f"friction_{friction}"]["nonlinear"]["results"][engine]
     v = res["critical_m_s"]
     if v is None:
         return math.inf, "none in the grid"
@@ -225,6 +236,57 @@ def _profiles_beside_paper(vehicles: dict) -> list[str]:
             "nonlinear |", "|---|---|---|---|---|", *rows, ""]
 
 
+def _mode(entry: dict) -> str:
+    """The unstable branch of the stick linearisation, named, with its frequency."""
+    lin = entry["friction_stick"]["linear"]["equations"]
+    c = lin["critical"]
+    if c is None:
+        return "none in the range"
+    return f"{c['name']} at {c['frequency_hz']:.2f} Hz"
+
+
+def _stick_discussion(vehicles: dict) -> list[str]:
+    """The stick–slip gondolas against the regularised ones and against what is
+    published for three-piece bogies (Iwnicki, Stichel, Orlova, Hecht, 'Dynamics of
+    railway freight vehicles', Vehicle System Dynamics 53(7), 2015)."""
+    if not set(STICK) <= set(vehicles):
+        return []
+    ls, le = (_critical(vehicles[n], "stick") for n in STICK)
+    nl, ne = (_nonlinear(vehicles[n], friction="stick") for n in STICK)
+    out = ["## Stick–slip gondolas against the regularised ones and the literature", "",
+           "Linear, every stick–slip element stuck (its stick spring k_s and damping c_s): "
+           f"loaded {ls[1]} ({_mode(vehicles[STICK[0]])}), empty {le[1]} "
+           f"({_mode(vehicles[STICK[1]])}). Nonlinear (bifurcation, the elements active): "
+           f"loaded {nl[1]}, empty {ne[1]}."]
+    regular = [n for n in ("gondola_loaded", "gondola_empty") if n in vehicles]
+    if len(regular) == 2:
+        rl, re_ = (_critical(vehicles[n], "stick") for n in regular)
+        ql, qe = (_nonlinear(vehicles[n]) for n in regular)
+        out[-1] += (f" The regularised gondolas (tanh friction, linearised at its slope, "
+                    f"a damper f·N/v_reg): linear loaded {rl[1]}, empty {re_[1]}; "
+                    f"nonlinear loaded {ql[1]}, empty {qe[1]}.")
+    lowest = [min(r["speed_m_s"] for r in vehicles[n]["friction_stick"]["nonlinear"]
+                  ["results"]["equations"]["runs"]) for n in STICK]
+    if nl[0] == lowest[0] and ne[0] == lowest[1] and nl[0] == ne[0]:
+        verdict = ("not resolved by this grid: both cars sustain an oscillation already "
+                   "at its lowest speed.")
+    elif ne[0] <= nl[0]:
+        verdict = "at or below the loaded car's: the empty car limits, as published."
+    else:
+        verdict = "ABOVE the loaded car's: the loaded car limits, NOT as published."
+    out += ["", "Published for three-piece bogies (Iwnicki et al. 2015): the empty car is "
+            "usually the limiting case, with car-body sway or bogie hunting the critical "
+            "mode. Here the empty stick–slip car's nonlinear critical speed is " + verdict,
+            "", "The linearisation with every element stuck holds for motions too small to "
+            "make a wedge or a bowl slip; at the wedges' static state (loaded from the "
+            "unloaded state they carry phi·N, at the limit) and at hunting amplitudes "
+            "they slip, so the bifurcation runs, not the stuck linearisation, give the "
+            "speed at which the car hunts. No parameter was changed to reach these "
+            "figures; the stick stiffnesses are estimates (vehicles/gondola_loaded_stick"
+            ".yaml).", ""]
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true",
@@ -264,14 +326,15 @@ def main(argv=None) -> int:
         entry: dict = {}
         start, first_failure = len(md), len(failures)
         md += [f"## {name}", ""]
-        for friction in (False, True):
+        stick = name in STICK
+        for friction in ((True,) if stick else (False, True)):
             t0 = time.perf_counter()
-            nonlinear = None if friction else NonlinearSettings(
+            nonlinear = None if friction and not stick else NonlinearSettings(
                 "bifurcation", nl_speeds, duration=duration,
                 dt=NONLINEAR_DT.get(name, DT["equations"]), engine_dt={"exudyn": DT["exudyn"]})
             only = NONLINEAR_ENGINES.get(name)
-            st = study(model, speeds, ("equations", "exudyn"), friction=friction,
-                       nonlinear=None if only else nonlinear)
+            st = study(model, speeds, ("equations",) if stick else ("equations", "exudyn"),
+                       friction=friction, nonlinear=None if only else nonlinear)
             if only and nonlinear is not None:
                 nl = study(model, speeds[:2], only, friction=friction, nonlinear=nonlinear)
                 st.nonlinear, st.nonlinear_settings = nl.nonlinear, nonlinear
@@ -283,6 +346,11 @@ def main(argv=None) -> int:
                                      "versions": versions(), "wall_time_s": wall})
             entry[f"friction_{tag}"] = st.describe()
             lines = st.lines()
+            if stick:         # study() words it for the regularised law; say what it is
+                lines[0] = (f"{name}: linearised with every stick–slip element stuck (its "
+                            "stick spring k_s and damping c_s, the states held where "
+                            "statics leaves them); equations engine only (STICK in "
+                            "validation/stability_report.py)")
             print("\n".join(lines) + f"\n({wall:.0f} s)")
             md += [f"### dry friction {tag}", "", *[f"- {l}" for l in lines], "",
                    f"![damping]({folder.relative_to(out)}/damping.png)", ""]
@@ -301,7 +369,7 @@ def main(argv=None) -> int:
             if worst > 1e-2:
                 failures.append(f"{name} (friction {tag}): the formulations' eigenvalues "
                                 f"differ by {worst:.2e} relative")
-            a, b = st.linear.values()
+            a, b = (list(st.linear.values()) * 2)[:2]
             if (a.critical is None) != (b.critical is None) or (
                     a.critical and abs(a.critical.speed - b.critical.speed) > 0.5):
                 failures.append(f"{name} (friction {tag}): the formulations' critical speeds "
@@ -326,6 +394,7 @@ def main(argv=None) -> int:
     write_json(out / "stability.json", summary)
     md += _profiles_beside_paper(summary["vehicles"])
     md += _discussion(summary["vehicles"], out)
+    md += _stick_discussion(summary["vehicles"])
     md += ["## Verdict", "", "PASSED" if not failures else "FAILED:\n\n- "
            + "\n- ".join(failures), ""]
     (out / ("STABILITY_quick.md" if args.quick else "STABILITY.md")).write_text(
