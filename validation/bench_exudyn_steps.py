@@ -26,8 +26,13 @@ Exudyn's own RK44 is no reference: at 5e-5 s over these 2 s it differed from bot
 order one (worst 40.7 on ws1.x against the equations' RK4, 1.15 on ws2.y against its
 generalized-alpha at 1e-3 s), at its default 1e-4 s worst 113 on ws3.x, median 0.20
 (2.97 worst against itself at 5e-5 s): the longitudinal and lateral motions wander
-(ws1.x 13 mm against 0.3 mm), the vertical ones agree. Measured 2026-12-21, cause not
-investigated: ``--engine exudyn --solver rk44`` is not to be trusted until it is.
+(ws1.x 13 mm against 0.3 mm), the vertical ones agree. Measured 2026-12-21 before the
+cause was found: Exudyn's explicit solver moves the locked coordinates inside a step
+(a track node's locked x, 1 kg, under the creep damper f11/V: an eigenvalue of
+-5.2e5 1/s) and zeroes them only at its end; every locked coordinate now carries a
+phantom mass (railmbs.engines.exudyn.locks.LOCKED_MASS), and RK44 at 1e-4 s agrees
+with the equations as generalized-alpha does (0.5 s over ORE B176 low: worst 0.056
+against 184 before). The figures above are those of the former translation.
 
 Relative RMS as in bench.py (:func:`bench.agreement`: the dynamic part of each of the
 72 free coordinates, :func:`railmbs.analysis.crosscheck.compare`). Every run is a fresh

@@ -16,17 +16,14 @@
 # Runs: the equations engine by RK4 (its implicit solver does not carry internal states
 # yet) and the exudyn engine by RK44 (its generalized-alpha is refused for them).
 #
-# NOT yet cross-checked: `railmbs validate` over ORE B176 low at 20 m/s, 0.5 s, dt 1e-4
-# fails (bolster yaw differs by up to 1.6e-2 rad RMS, side-frame x by 1.7e-2 m; not second
-# order in the amplitude check). At rest on perfect track Exudyn drifts from the start
-# (bolster yaw 6.4e-8 rad after 0.03 s, against 2.7e-9 for gondola_loaded and 1e-11 in
-# the equations engine). The mechanism itself agrees on small models (tests/
-# test_stateful.py, to 1e-9; a stick-slip bowl in a rigid-body connector to 4e-4 of its
-# yaw); the cause on the gondola is not found yet. Over that track the Exudyn run's
-# bolster yaws away (b1_bolster +10.5 mrad at 0.15 s against -0.97 mrad in the equations,
-# its side frames 12 mm apart in x), while gondola_loaded passes the same cross-check
-# (0.5 s, dt 1e-4): suspect the Exudyn side of the stick elements between two moving
-# bodies until shown otherwise; use the equations engine's results.
+# Cross-check (railmbs validate, ORE B176 low, 20 m/s, dt 1e-4 s, from statics): PASSED
+# over 0.5 s (worst ws1.x relative RMS 1.72e-2; b1_bolster.x, ws1.x and ws3.x beyond the
+# 1e-2 tolerance fall as amplitude^2.0 at a quarter of the irregularity: second order);
+# at rest on perfect track Exudyn's bolster yaw drifts 2.0e-12 rad in 0.03 s. It failed
+# before (bolster yaw +10.5 mrad against -0.97 mrad at 0.15 s; the drift 6.4e-8 rad) for
+# a cause outside the stick elements: Exudyn's RK44 moved the locked coordinates inside
+# its steps (railmbs/engines/exudyn/locks.py, LOCKED_MASS), which made the wheelsets'
+# yaw diverge in every gondola run by RK44, with or without internal states.
 
 railmbs: 1
 name: gondola_loaded_stick
