@@ -245,6 +245,44 @@ def _mode(entry: dict) -> str:
     return f"{c['name']} at {c['frequency_hz']:.2f} Hz"
 
 
+def _slip_amplitudes() -> list[str]:
+    """How far each stick–slip element must move before it slips and dissipates: the
+    limit T = f·N at the static state over the stick stiffness, T/k_s, loaded and empty
+    (for the wedge its lateral element's, whose vertical partner carries the load)."""
+    from railmbs.engines.equations import Equations
+    from railmbs.engines.integrate import static_equilibrium
+    from railmbs.engines.statics import static_states
+
+    parts, turn = [], []
+    for name in STICK:
+        m = rm.load(ROOT / "vehicles" / f"{name}.yaml")
+        eq = Equations(m, 20.0)
+        q = static_equilibrium(eq).q
+        _, _, force, _ = eq.link_state(0.0, q, 0.0 * q, z=static_states(eq, q))
+        s = dict(zip(eq.channels, force))
+        wedge, bowl = m.link("b1_wedge_y_R").law, m.link("b1_bowl_yaw_R").law
+        tw = wedge.limit(s["b1_spring_z_R"])
+        tb = bowl.limit(s["b1_bowl_z_R"])
+        turn.append(tb / bowl.stick_stiffness)
+        parts.append(f"{name}: wedge T = {tw / 1e3:.1f} kN, T/k_s = "
+                     f"{tw / wedge.stick_stiffness * 1e3:.2f} mm; bowl half T = "
+                     f"{tb / 1e3:.2f} kN·m, T/k_s = {tb / bowl.stick_stiffness * 1e3:.1f} mrad")
+    return ["An element dissipates only once it slips, at a travel of T/k_s from where it "
+            "sticks; T follows the load, the estimated k_s does not. At the static state: "
+            + "; ".join(parts) + f". The loaded car's bowls must turn {turn[0] / turn[1]:.1f} "
+            "times farther than the empty car's before their friction does work, so at the "
+            "amplitudes of the hunting runs the loaded car's bogies turn against an elastic "
+            "bowl damped only by its c_s, while the regularised law (a damper T/v_reg at "
+            "small rates, 4e5 N·m·s/rad per loaded half) damps every motion. That is the "
+            "likely reason why the stick–slip loaded car hunts from the lowest speed of the "
+            "grid: the stick stiffnesses are estimates (no measured value was found, "
+            "CONTACT.md section 4), and a stiffer contact (est.: steel on steel is usually "
+            "said to pre-slide by tens of micrometres, not confirmed for these parts) "
+            "would make the bowls and wedges slip, and damp, at far smaller amplitudes. "
+            "This is not tested here (it needs other stick stiffnesses, which would be "
+            "tuning); a measured stick stiffness is needed."]
+
+
 def _stick_discussion(vehicles: dict) -> list[str]:
     """The stick–slip gondolas against the regularised ones and against what is
     published for three-piece bogies (Iwnicki, Stichel, Orlova, Hecht, 'Dynamics of
@@ -277,7 +315,8 @@ def _stick_discussion(vehicles: dict) -> list[str]:
     out += ["", "Published for three-piece bogies (Iwnicki et al. 2015): the empty car is "
             "usually the limiting case, with car-body sway or bogie hunting the critical "
             "mode. Here the empty stick–slip car's nonlinear critical speed is " + verdict,
-            "", "The linearisation with every element stuck holds for motions too small to "
+            "", *_slip_amplitudes(), "",
+            "The linearisation with every element stuck holds for motions too small to "
             "make a wedge or a bowl slip; at the wedges' static state (loaded from the "
             "unloaded state they carry phi·N, at the limit) and at hunting amplitudes "
             "they slip, so the bifurcation runs, not the stuck linearisation, give the "
