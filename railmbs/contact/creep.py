@@ -121,9 +121,7 @@ def patch_from_approach(row: Mapping[str, Any], approach: Any, speed: Any, ops: 
     """The patch for the approach δ (m) from one row of :func:`patch_constants`
     (values of any ops type, e.g. interpolated in a table); zero when δ <= 0."""
     d = ops.maximum(approach, 0.0)
-    # sqrt(d) as d/sqrt(max(d, 1e-30)): 0 where the patch does not touch, with a finite
-    # derivative there (that of sqrt(0), ∞·0, made the dual-number Jacobian NaN)
-    root = d / ops.sqrt(ops.maximum(approach, 1e-30))
+    root = ops.sqrt(d)
     return Patch(row["a_per_root"] * root, row["b_per_root"] * root,
                  row["stiffness"] * d * root, row["c11"], row["c22"], row["c23"], speed)
 

@@ -177,7 +177,9 @@ class DualOps:
         if not isinstance(x, Dual):
             return IR_OPS.sqrt(x)
         v = IR_OPS.sqrt(x.v)
-        return Dual(v, _scale(0.5 / v, x.d) if x.d else {})
+        # 0.5/v is ∞ at x = 0, and ∞·0 is NaN where x's derivatives are 0 there (the
+        # approach max(δ, 0) of a patch that does not touch): the floor makes that 0
+        return Dual(v, _scale(0.5 / IR_OPS.maximum(v, 1e-150), x.d) if x.d else {})
 
     @staticmethod
     def tanh(x: Any) -> Any:

@@ -31,9 +31,16 @@ the vertical rail z (the z channel's Δ minus b·θ), the normal approach at the
 (the vertical gap of the rigid contact, turned into the normal). The normal force is
 N times the gradient of δ_n in (y, z, θ): lateral −N·∂δ_n/∂y, vertical −N·cosγ, roll
 moment −N·(a·cosγ − σ·d·sinγ), so that it has a potential (∫N dδ_n: no spurious
-circulatory forces, a symmetric stiffness; the y-derivatives of z0, θ0, cosγ and the arm
-are tabulated at the grid points and interpolated, so that the force is continuous
-across the grid, which the exact piecewise-constant slope is not); on the rigid contact,
+circulatory forces, a symmetric stiffness). The part that depends on y alone,
+e0(y) = cosγ·z0 + (a·cosγ − σ·d·sinγ)·θ0, is one column, δ_n = cosγ·z + arm·θ − e0, and
+the y-derivatives of cosγ, the arm and e0 are tabulated at the grid points and
+interpolated, so that the force is continuous across the grid, which the exact
+piecewise-constant slope is not (one column for e0, not z0 and θ0 apart: Exudyn's
+symbolic expressions expand every use of a table, and z0 and θ0 entered each use of
+δ_n and its gradient; both interpolations agree at the grid points and differ by
+O(step²) inside a cell: measured where a patch's gap is under 0.1 mm, at most 4e-9 m on
+the tread and 1.1e-6 m on the flange of 1520 new/R65, 5e-8 and 2.6e-6 m worn; 0.19 mm in
+the cells where S1002/UIC60's one contact jumps). On the rigid contact,
 where δ_n = 0 for every y, ∂δ_n/∂y = σ·sinγ and this is N along the contact normal, so
 the gravitational stiffness is the geometry's. (Taking σ·N·sinγ off the rigid contact as well left a
 non-symmetric lateral–roll stiffness N·d(arm)/dy, which on the 1520 profiles gave a
@@ -60,8 +67,8 @@ at the takeover), each wheel has a tread patch and a flange patch, each with its
 columns (r, γ, Y_c, curvatures: the least gap of its zone, continuous in y) and its
 normal gap g_i(y) >= 0 in the rigid contact (one of the two 0 at every y, both at
 two-point contact). Patch i's approach is the expression above with its geometry, less
-its gap, δ_i = cosγ_i·(z − z0) + arm_i·(θ − θ0) − g_i, its lateral gradient less
-g_i'(y); Hertz, creepages and creep forces per patch as above, the forces and moments
+its gap, δ_i = cosγ_i·(z − z0) + arm_i·(θ − θ0) − g_i (g_i in its e0), its lateral
+gradient less g_i'(y); Hertz, creepages and creep forces per patch as above, the forces and moments
 summed. Without zones (a rigid contact that never jumps onto the flange, or one that
 slides onto it continuously) the wheel has the one patch of the rigid contact, g = 0.
 (The one patch of a table whose contact jumps between two rows interpolated across the
@@ -89,11 +96,8 @@ from railmbs.model.tables import Column, stack
 
 SIDES = {1.0: "right", -1.0: "left"}
 
-SHARED = ("roll0", "z0", "d_roll0", "d_z0")
-"""The columns of the wheelset's rigid contact, shared by a wheel's patches."""
-
-PATCH = ("r", "a", "depth", "cos", "sin", "arm", "stiffness", "a_per_root", "b_per_root",
-         "c11", "c22", "c23", "d_cos", "d_arm")
+PATCH = ("r", "a", "depth", "cos", "sin", "arm", "e0", "stiffness", "a_per_root",
+         "b_per_root", "c11", "c22", "c23", "d_cos", "d_arm", "d_e0")
 """The columns of one patch (``<patch>.<name>``; see :func:`wheel_columns`)."""
 
 PATCHES = ("tread", "flange")
@@ -102,7 +106,7 @@ PATCHES = ("tread", "flange")
 ZONES = {"tread": "t", "flange": "f"}
 """The suffix of each patch's zone in a contact table's columns (``r_t_right``)."""
 
-COLUMNS = SHARED + tuple(f"tread.{k}" for k in PATCH)
+COLUMNS = tuple(f"tread.{k}" for k in PATCH)
 """The columns of a wheel of one patch (a table without zones)."""
 
 GEOMETRY = ("side", "lx", "ly", "lz")
@@ -135,11 +139,6 @@ def patches_of(columns: Mapping[str, Any]) -> tuple[str, ...]:
     return tuple(p for p in PATCHES if f"{p}.cos" in columns)
 
 
-def patch_keys(patch: str, gap: bool) -> tuple[str, ...]:
-    """The column names of one patch (with ``gap`` and ``d_gap`` where it has a gap)."""
-    return tuple(f"{patch}.{k}" for k in PATCH + (("gap", "d_gap") if gap else ()))
-
-
 def wheel_columns(table: Any, side: float, shear_modulus: float, poisson: float,
                   radius: float | None = None) -> dict[str, Column]:
     """The link's columns of one wheel from a contact table.
@@ -169,15 +168,15 @@ def wheel_columns(table: Any, side: float, shear_modulus: float, poisson: float,
     Returns
     -------
     dict of Column
-        :data:`SHARED`: ``roll0`` (rad), ``z0`` (m, the table's z less its value at
-        y = 0: the nominal geometry, q = 0, is the centred wheelset's rigid contact) and
-        ``d_roll0``, ``d_z0`` (their derivatives by y at the grid points, rad/m, -); per
-        patch (``tread.``, and ``flange.`` where the table has zones) :data:`PATCH`:
-        ``r`` (m), ``a`` = Y_c − y (m), ``depth`` = r + a·roll0 (m), ``cos``, ``sin`` of
-        γ, ``arm`` = a·cosγ − σ·d·sinγ (m), the Hertz/Kalker constants of
-        :func:`railmbs.contact.creep.patch_constants`, ``d_cos``, ``d_arm`` (1/m, -),
-        and with zones ``gap`` (m, the patch's normal gap in the rigid contact) and
-        ``d_gap`` (-).
+        Per patch (``tread.``, and ``flange.`` where the table has zones)
+        :data:`PATCH`: ``r`` (m), ``a`` = Y_c − y (m), ``depth`` = r + a·roll0 (m),
+        ``cos``, ``sin`` of γ, ``arm`` = a·cosγ − σ·d·sinγ (m), ``e0`` = cosγ·z0 +
+        arm·roll0 + g (m: the approach's part that depends on y alone; z0 the table's z
+        less its value at y = 0, the nominal geometry q = 0 being the centred wheelset's
+        rigid contact; roll0 the table's roll; g the patch's normal gap in the rigid
+        contact, 0 without zones), the Hertz/Kalker constants of
+        :func:`railmbs.contact.creep.patch_constants`, and ``d_cos``, ``d_arm``,
+        ``d_e0``, the derivatives of cos, arm and e0 by y at the grid points (1/m, -, -).
     """
     from railmbs.contact.creep import patch_constants
 
@@ -186,7 +185,7 @@ def wheel_columns(table: Any, side: float, shear_modulus: float, poisson: float,
     dx = (y[-1] - y[0]) / (y.size - 1) if y.size > 1 else 1.0
     roll, z = _column(table, "roll"), _column(table, "z")
     z = z - np.interp(0.0, y, z)      # from the centred rigid contact: q = 0 touches
-    values = {"roll0": roll, "z0": z}
+    values: dict[str, np.ndarray] = {}
     shift = 0.0
     if radius is not None:          # the centred wheelset rolls without slip
         shift = radius - 0.5 * sum(float(np.interp(0.0, y, _column(table, f"r_{n}")))
@@ -212,17 +211,14 @@ def wheel_columns(table: Any, side: float, shear_modulus: float, poisson: float,
         own = {"r": r + shift, "a": a, "depth": depth, "cos": cos, "sin": sin,
                "arm": a * cos - side * depth * sin}
         own.update(patch_constants(a1, b1, shear_modulus, poisson))
-        if zoned:
-            own["gap"] = gap
+        own["e0"] = cos * z + own["arm"] * roll + gap
         values.update({f"{patch}.{k}": v for k, v in own.items()})
     # derivatives by y at the grid points (central differences, one-sided at the ends),
     # tabulated as the rest: a continuous ∂δ_n/∂y (module docstring)
-    for k in [k for k in values if k.split(".")[-1] in ("roll0", "z0", "cos", "arm", "gap")]:
+    for k in [k for k in values if k.split(".")[-1] in ("cos", "arm", "e0")]:
         head, _, tail = k.rpartition(".")
-        values[f"{head}.d_{tail}" if head else f"d_{tail}"] = np.gradient(values[k], dx)
-    keys = list(SHARED)
-    for patch in (PATCHES if zoned else PATCHES[:1]):
-        keys += patch_keys(patch, zoned)
+        values[f"{head}.d_{tail}"] = np.gradient(values[k], dx)
+    keys = [f"{p}.{k}" for p in (PATCHES if zoned else PATCHES[:1]) for k in PATCH]
     return {k: Column.of(y, values[k], f"contact table column {k}") for k in keys}
 
 
@@ -382,9 +378,8 @@ def stacked_columns(laws: list[ProfileContactLaw], sides: list[float]) -> dict[s
             if k in c:
                 parts.append(c[k])
                 continue
-            ref = c[f"tread.{k.split('.')[-1]}"] if not k.endswith("gap") else c["tread.cos"]
-            values = (np.full_like(ref.values, 1.0) if k == "flange.gap" else
-                      np.zeros_like(ref.values) if k.endswith("gap") else ref.values)
+            ref = c[f"tread.{k.split('.')[-1]}"]
+            values = ref.values + (1.0 if k == "flange.e0" else 0.0)
             parts.append(Column(ref.x0, ref.dx, values, ref.last))
         out[k] = stack(parts)
     return out
@@ -437,8 +432,7 @@ def contact_forces(p: Mapping[str, Any], creep: type, cp: Mapping[str, Any],
     def col(name: str) -> Any:
         return ops.table(y, columns[name])
 
-    height, tilt = dz - ly * droll - col("z0"), droll - col("roll0")
-    d_z0, d_roll0 = col("d_z0"), col("d_roll0")
+    height = dz - ly * droll                  # the centre's, as the table's z0
     plain_zero = isinstance(rail_rate, (int, float)) and rail_rate == 0.0
     yaw = dyaw if plain_zero else dyaw - rail_rate / speed
     # the channels' forces act at the engine's arm r = L + ω×L
@@ -450,13 +444,12 @@ def contact_forces(p: Mapping[str, Any], creep: type, cp: Mapping[str, Any],
             return col(f"{patch}.{name}")
 
         cos, sin, a, depth, arm = pc("cos"), pc("sin"), pc("a"), pc("depth"), pc("arm")
-        approach = cos * height + arm * tilt
-        # ∂δ_n/∂y with the columns' derivatives at the grid points interpolated
-        # (continuous; the normal force is −N·∇δ_n; on the rigid contact ∂δ_n/∂y = σ·sinγ)
-        gradient = pc("d_cos") * height - cos * d_z0 + pc("d_arm") * tilt - arm * d_roll0
-        if f"{patch}.gap" in columns:
-            approach = approach - pc("gap")
-            gradient = gradient - pc("d_gap")
+        # δ_i = cosγ·(z − z0) + arm·(θ − θ0) − g_i with the part of y alone tabulated,
+        # e0 = cosγ·z0 + arm·θ0 + g_i; ∂δ_n/∂y with the columns' derivatives at the grid
+        # points interpolated (continuous; the normal force is −N·∇δ_n; on the rigid
+        # contact ∂δ_n/∂y = σ·sinγ)
+        approach = cos * height + arm * droll - pc("e0")
+        gradient = pc("d_cos") * height + pc("d_arm") * droll - pc("d_e0")
         row = {k: pc(k) for k in ("stiffness", "a_per_root", "b_per_root", "c11", "c22",
                                   "c23")}
         contact = patch_from_approach(row, approach, speed, ops)
