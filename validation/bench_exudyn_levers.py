@@ -6,6 +6,7 @@
     python3 validation/bench_exudyn_levers.py [--duration 2] [--repeats 3] [--json out.json]
     python3 validation/bench_exudyn_levers.py --command 2    # railmbs simulate, 10 s, end to end
     python3 validation/bench_exudyn_levers.py --profiles 2 --duration 0.5   # on profiles
+    python3 validation/bench_exudyn_levers.py --accuracy --duration 2   # Newton tolerances
 
 Case: validation/bench.py's (the loaded gondola at 20 m/s on ORE B176 low, from
 statics), Exudyn's generalized-alpha at its default step, output every 1 ms. Each
@@ -42,13 +43,17 @@ VARIANTS: dict[str, dict[str, object]] = {
     "grouped-locks": {"locks.GROUPED_LOCKS": True},
     "no-link-sensors": {"locks.GROUPED_LOCKS": False, "diagnostic": "no_link_sensors"},
     "newton-1e-4": {"locks.GROUPED_LOCKS": False, "solve.NEWTON_TOLERANCE": 1e-4},
+    "contractivity-0.5": {"locks.GROUPED_LOCKS": False,
+                          "solve.MODIFIED_NEWTON_CONTRACTIVITY": 0.5},
 }
 """Variant name → module constants of railmbs.engines.exudyn it sets
 (``module.NAME``: value). ``no-link-sensors`` is a diagnostic, no lever: the link
 channels' sensors left out (the channels reported as zeros), the most recording
 them at the output times could save (lever 3 of issue 20). ``newton-1e-4``: the relative
 Newton tolerance before 2026-12-21 (the default is 1e-3 since: 3.12 -> 1.67 iterations a
-step, the accuracy against the fine reference unchanged, see solve.NEWTON_TOLERANCE)."""
+step, the accuracy against the fine reference unchanged, see solve.NEWTON_TOLERANCE).
+``contractivity-0.5``: Exudyn's default for refreshing the modified Newton's Jacobian
+(railmbs uses 0.8 since 2026-12-21, for trains: see solve.MODIFIED_NEWTON_CONTRACTIVITY)."""
 
 TIMERS = ("total", "ODE2RHS", "AERHS", "reactionForces", "writeSolution", "python",
           "newtonIncrement", "factorization", "massMatrix", "totalJacobian")
@@ -289,6 +294,57 @@ def profiles(duration: float, repeats: int) -> dict:
     return out
 
 
+def accuracy(duration: float, tolerances: tuple = (1e-4, 1e-3)) -> dict:
+    """The Newton tolerance's cost in accuracy: the bench case at Exudyn's default step with
+    each relative tolerance against Exudyn's generalized-alpha at 5e-5 s with 1e-6 (the
+    error of the step and of the tolerance): worst and median relative RMS of the 72
+    coordinates (:func:`railmbs.analysis.crosscheck.compare`, as bench_exudyn_steps.py)
+    and the car body's accelerations' relative RMS (each of its six, after 0.2 s)."""
+    import numpy as np
+
+    import railmbs
+    from railmbs import RunSettings, load_track, simulate
+    from railmbs.analysis.crosscheck import compare
+    from railmbs.engines.exudyn import solve
+
+    track, kept = load_track(bench.TRACK), solve.NEWTON_TOLERANCE
+    free = {b.name: b.free for b in railmbs.load(bench.VEHICLE).bodies}
+
+    def run(dt: float, tol: float):
+        solve.NEWTON_TOLERANCE = tol
+        c = time.process_time()
+        r = simulate(railmbs.load(bench.VEHICLE),
+                     RunSettings(duration, dt, 1e-3, bench.SPEED, "exudyn"), track)
+        return r, time.process_time() - c
+
+    try:
+        ref, _ = run(5e-5, 1e-6)
+        rows = []
+        for tol in tolerances:
+            r, cpu = run(solve.DEFAULT_DT, tol)
+            out = compare(ref, r, free=free)
+            worst = max(out, key=lambda x: x.relative)
+            i, k = r.bodies.index("car_body"), r.time >= 0.2
+            a = ref.accelerations[np.searchsorted(ref.time, r.time - 1e-9), i][k]
+            b = r.accelerations[:, i][k]
+            acc = (np.sqrt(np.mean((a - b) ** 2, axis=0))
+                   / np.maximum(np.sqrt(np.mean(a ** 2, axis=0)), 1e-30))
+            rows.append({"relative_tolerance": tol, "dt_s": solve.DEFAULT_DT,
+                         "worst_relative_rms": worst.relative,
+                         "worst_at": f"{worst.body}.{worst.coordinate}",
+                         "median_relative_rms": statistics.median(x.relative for x in out),
+                         "car_body_acceleration_relative_rms": acc.tolist(), "run_cpu_s": cpu,
+                         "load_average": os.getloadavg()[0]})
+            print(f"  relative tolerance {tol:g}: worst {worst.relative:.3e} "
+                  f"({rows[-1]['worst_at']}), median {rows[-1]['median_relative_rms']:.3e}; car "
+                  f"body accelerations {np.round(acc, 4).tolist()}; run CPU {cpu:.2f} s",
+                  flush=True)
+    finally:
+        solve.NEWTON_TOLERANCE = kept
+    return {"duration_s": duration, "reference": "exudyn generalized-alpha, 5e-5 s, 1e-6",
+            "rows": rows}
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--duration", type=float, default=2.0, help="simulated time, s")
@@ -302,10 +358,19 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--profiles", type=int, default=0, metavar="N",
                     help="only run Exudyn on the profile gondola (--duration s) N times and "
                          "put the figures in the JSON's 'profiles'")
+    ap.add_argument("--accuracy", action="store_true",
+                    help="only the Newton tolerances' accuracy (--duration s) into the JSON's "
+                         "'newton_accuracy'")
     ap.add_argument("--worker", default=None, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.worker:
         print(json.dumps(worker(json.loads(args.worker))))
+        return 0
+    if args.accuracy:
+        path = Path(args.json)
+        out = json.loads(path.read_text()) if path.exists() else {}
+        out["newton_accuracy"] = accuracy(args.duration)
+        path.write_text(json.dumps(out, indent=1) + "\n")
         return 0
     if args.profiles:
         path = Path(args.json)
@@ -330,7 +395,8 @@ def main(argv: list[str] | None = None) -> int:
     path = Path(args.json)
     kept = json.loads(path.read_text()) if path.exists() else {}
     # the command's and the profiles' figures are kept (their own options write them)
-    out = {**{k: kept[k] for k in ("simulate_command", "profiles") if k in kept}, **out}
+    out = {**{k: kept[k] for k in ("simulate_command", "profiles", "newton_accuracy")
+              if k in kept}, **out}
     path.write_text(json.dumps(out, indent=1) + "\n")
     print(json.dumps(out["summary"], indent=1))
     return 0
