@@ -225,3 +225,43 @@ def test_valid_bench_sweep_script_quick(tmp_path):
     assert [len(dask["runs"][a]) for a in ("pool", "dask")] == [1, 1]
     assert dask["pool_per_case_s_median"] > 0 and dask["dask_per_case_s_median"] > 0
     assert dask["dask_startup_s_median"] > 0 and dask["runs"]["dask"][0]["load_before"]
+
+
+def test_valid_sweep_on_a_curve_has_the_curve_section_indices(tmp_path):
+    """A sweep case on a track with a layout is evaluated as `railmbs indices` evaluates a
+    curve run: the curve-section indices (curve_*) are in its table (they were missing:
+    the sweep called compute_indices without the track's layout)."""
+    track = tmp_path / "curve.yaml"
+    track.write_text("""name: short_curve
+description: a tangent, a 2 m transition and a 100 m curve (a test track)
+source: "chosen for this test"
+gauge: 1.520
+start: -40.0
+length: 162.0
+step: 0.05
+layout:
+  cant_base: 1.6
+  cant_base_source: "chosen for this test"
+  sections:
+    - {type: tangent, length: 50.0}
+    - {type: transition, length: 2.0, direction: right, to_radius: 2000.0, to_cant: 0.0}
+    - {type: curve, length: 110.0, radius: 2000.0, direction: right, cant: 0.0}
+""")
+    p = tmp_path / "s.yaml"
+    p.write_text(f"""railmbs_sweep: 1
+name: curve
+vehicles:
+  - name: rig
+    file: {ROOT}/vehicles/wheelset_rig.yaml
+tracks:
+  - file: {track}
+speeds: {{unit: m/s, values: [20]}}
+duration: 1.2
+skip: 0.1
+norms: [{ROOT}/vehicles/norms/en14363.yaml]
+keep: none
+""")
+    assert main(["sweep", str(p), "--out", str(tmp_path / "out"), "--workers", "1",
+                 "--no-progress"]) == 0
+    table = (tmp_path / "out" / "indices.csv").read_text()
+    assert "curve_y_q" in table and "curve_wheel_unloading" in table

@@ -204,7 +204,10 @@ def run_case(case: dict, inputs: dict[str, Bundle] | None = None) -> dict:
         t1, c1 = time.perf_counter(), time.process_time()
         model, layout, results = simulate_case(case, inputs)
         sim, sim_cpu = time.perf_counter() - t1, time.process_time() - c1
-        values = compute_indices(results, layout, case["speed"], case["skip"])
+        # on a track with a layout, the curve-section indices too (railmbs.analysis.
+        # curveindices), as `railmbs indices` computes them for a curve run
+        values = compute_indices(results, layout, case["speed"], case["skip"],
+                                 track_layout=_track(bundles[1], case["seed"]).layout)
         record.update(status="ok", error="",
                       rows=check_indices(values, norms, case["variant"], case["indices"]),
                       values=values_record(values),
