@@ -1,6 +1,6 @@
 # Curve sweep of the 12-132 gondola with stick-slip friction (issue 25), loaded and empty:
 # radius (R 350 m and R 650 m, the shipped 1520 mm curve tracks, their ORE B176 low
-# irregularities on top) x speed x load: 2 variants x 2 tracks x 3 speeds = 12 cases.
+# irregularities on top) x speed x load: 2 variants x 2 tracks x 2 speeds = 8 cases.
 # Run: railmbs sweep vehicles/sweeps/gondola_curves.yaml --out runs/gondola_curves
 # Format: railmbs.analysis.sweepfile module docstring.
 #
@@ -8,21 +8,21 @@
 # wedges and the centre bowls hold no static moment, and the gondolas find no steady state
 # in these curves (validation/report/curving_stick.md: the steady-state Newton stalls with
 # the bogies free to yaw and warp); the stick-slip elements (issue 24) hold them.
-# Speeds: 50, 65 and 80 km/h; the balance speeds are 53 km/h (R 350 m, 100 mm cant) and
-# 60 km/h (R 650 m, 70 mm), so the sweep spans a small cant excess to a cant deficiency
-# V^2/R - g h/S of 0.80 m/s^2 (R 350 m) and 0.33 m/s^2 (R 650 m). 12 s per case: the
-# vehicle starts on the tangent at s = 0 and is in the circular curve (from s = 100 m and
-# 90 m) for the last 67-167 m; longer runs and more speeds did not fit the session's
-# shared 2 cores (20 cases of 24 s: none finished in 10 minutes at a load of 15).
+# Speeds: 60 and 80 km/h; the balance speeds are 53 km/h (R 350 m, 100 mm cant) and
+# 60 km/h (R 650 m, 70 mm); at 80 km/h the cant deficiency V^2/R - g h/S is 0.80 m/s^2
+# (R 350 m) and 0.33 m/s^2 (R 650 m). 8 s per case: the vehicle starts on the tangent at
+# s = 0 and is in the circular curve (from s = 100 m and 90 m) for the last 33-88 m.
+# Longer runs and more speeds did not fit the session's shared 2 cores: at a load of 16
+# a worker got 6-7 % of a core, a 12 s case took 79 s of CPU and 20 min of wall time.
 railmbs_sweep: 1
 name: gondola_curves
 description: >
   Gondola car 12-132 on 18-100 bogies with stick-slip wedges and centre bowls, loaded and
-  empty, 50, 65 and 80 km/h, through the R 350 m and R 650 m curves of the
+  empty, 60 and 80 km/h, through the R 350 m and R 650 m curves of the
   shipped 1520 mm tracks (ORE B176 low irregularities), curve-section indices against the
   EN 14363 and 1520 mm freight limits (none confirmed against the standards' text). Each
-  case is 12 s with the `equations` engine (compiled, RK4: the stick-slip elements' internal
-  states), the first 1 s left out: 167-267 m, through the transition into the circular curve.
+  case is 8 s with the `equations` engine (compiled, RK4: the stick-slip elements' internal
+  states), the first 1 s left out: 133-178 m, through the transition into the circular curve.
 vehicles:
   - name: gondola
     variants:
@@ -35,8 +35,8 @@ tracks:
     name: R650
 speeds:
   unit: km/h
-  values: [50, 65, 80]
-duration: 12.0
+  values: [60, 80]
+duration: 8.0
 skip: 1.0
 dt: 1.0e-4
 output_interval: 2.0e-3
