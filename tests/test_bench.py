@@ -75,7 +75,16 @@ def test_bench_quick(tmp_path):
         assert rows[1]["dof"] == 2 * rows[0]["dof"]
         assert rows[1]["links"] == 2 * rows[0]["links"] + 2
         assert _positive(rep["scaling"]["engines"][name]["ratio"])
-    assert len(rep["target_results"]) == 14
+    # the stick gondola (issue 24): the implicit steps with internal states, their cost
+    stick = rep["cases"]["equations-implicit-stick"]
+    assert not stick["errors"] and stick["vehicle"] == "gondola_loaded_stick.yaml"
+    for key in ("integration_s", "newton_per_step", "real_time_factor_integration"):
+        assert _positive(stick[key]), (key, stick)
+    assert "agreement" not in stick and "agreement_fine" not in stick      # another model
+    cost = [t for t in rep["target_results"] if t["target"].startswith("implicit equations, "
+                                                                        "stick gondola")]
+    assert len(cost) == 1 and _positive(cost[0]["value"])
+    assert len(rep["target_results"]) == 15
     sc = rep["simulate_command"]
     for key in ("cpu_s", "implicit_wall_s", "implicit_cpu_s"):
         assert _positive(sc[key]), (key, sc)

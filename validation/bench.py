@@ -16,6 +16,10 @@ output every 1 ms):
 (e) ``equations-implicit`` the hand-derived equations, railmbs' compiled generalized-alpha on
                           their exact Jacobian (``--solver implicit``), at its default step
 (f) ``equations-implicit-1ms`` the same at 1 ms
+(g) ``equations-implicit-stick`` (e) of ``vehicles/gondola_loaded_stick.yaml``, the wedges
+                          and centre bowl stick-slip elements with internal states
+                          (issue 24: its steps cost at most 1.5× (e)'s; no agreement row,
+                          another model)
 
 and the equations at a fine step, RK4 at 2.5e-5 s (``equations-reference``), against
 which (c), (d), (e), (f) are compared ("vs fine"): the integration error of each, the
@@ -115,6 +119,9 @@ CASES = {
                                label="(e) equations, implicit GA"),
     "equations-implicit-1ms": dict(engine="equations", solver="implicit", symbolic=True,
                                    dt=1e-3, label="(f) equations, implicit GA 1 ms"),
+    "equations-implicit-stick": dict(engine="equations", solver="implicit", symbolic=True,
+                                     vehicle="gondola_loaded_stick.yaml",
+                                     label="(g) equations, implicit GA, stick gondola"),
 }
 
 
@@ -190,7 +197,9 @@ def worker(spec: dict) -> dict:
     from railmbs import RunSettings, load_track, simulate
 
     rss_imports = _rss_mib()
-    model = build_train(spec["cars"]) if spec.get("cars") else railmbs.load(VEHICLE)
+    model = (build_train(spec["cars"]) if spec.get("cars") else
+             railmbs.load(ROOT / "vehicles" / spec["vehicle"]) if spec.get("vehicle") else
+             railmbs.load(VEHICLE))
     track = load_track(TRACK)
     settings = RunSettings(spec["duration"], spec["dt"], spec["output_interval"], SPEED,
                            spec["engine"], solver=spec.get("solver", "default"),
@@ -291,6 +300,16 @@ def agreement(ref_path: str, other_path: str) -> dict:
 
 # ----------------------------------------------------------------------------- main
 
+def stick_cost(cases: dict) -> float | None:
+    """Time per step of the implicit stick gondola (g) over that of the regularised (e),
+    the steps alone (timed inside the integrator)."""
+    a, b = cases.get("equations-implicit-stick", {}), cases.get("equations-implicit", {})
+    if "implicit" not in a or "implicit" not in b:
+        return None
+    per_step = [x["integration_s"] / x["implicit"]["steps"] for x in (a, b)]
+    return per_step[0] / per_step[1]
+
+
 def _fmt(v, spec=".3g"):
     return "—" if v is None or (isinstance(v, float) and not math.isfinite(v)) else format(v, spec)
 
@@ -366,7 +385,8 @@ def main(argv: list[str] | None = None) -> int:
         for i in range(n):
             r = run_worker({"case": name, "engine": case["engine"], "symbolic": case["symbolic"],
                             "solver": case.get("solver", "default"),
-                            "duration": duration, "dt": dt, "output_interval": out_int,
+                            "vehicle": case.get("vehicle"), "duration": duration, "dt": dt,
+                            "output_interval": out_int,
                             "save": save if i == 0 else None, "setup": i == 0,
                             "warm_up": True})
             runs.append(r)
@@ -374,7 +394,8 @@ def main(argv: list[str] | None = None) -> int:
                 break
         ok = [r for r in runs if "error" not in r]
         entry = {"label": case["label"], "engine": case["engine"], "symbolic": case["symbolic"],
-                 "dt_s": dt, "repeats": len(ok), "repeats_requested": repeats,
+                 "vehicle": case.get("vehicle"), "dt_s": dt, "repeats": len(ok),
+                 "repeats_requested": repeats,
                  "errors": [r["error"] for r in runs if "error" in r]}
         if ok:
             wall = statistics.median(r["wall_s"] for r in ok)
@@ -404,7 +425,7 @@ def main(argv: list[str] | None = None) -> int:
 
     ref = report["cases"]["exudyn-symbolic"].get("save")
     for name, entry in report["cases"].items():
-        if name == "exudyn-symbolic" or "save" not in entry or ref is None:
+        if name == "exudyn-symbolic" or "save" not in entry or ref is None or entry["vehicle"]:
             continue
         try:
             entry["agreement"] = agreement(ref, entry["save"])
@@ -423,7 +444,8 @@ def main(argv: list[str] | None = None) -> int:
           (f"{r['wall_s']:.2f} s" if "error" not in r else f"FAILED {r['error']}"), flush=True)
     if "error" not in r:
         for name, entry in report["cases"].items():
-            if entry["engine"].startswith("equations") and "save" in entry:
+            if entry["engine"].startswith("equations") and "save" in entry \
+                    and not entry["vehicle"]:
                 try:
                     entry["agreement_fine"] = agreement(fine_save, entry["save"])
                 except Exception as exc:  # noqa: BLE001 - reported, not hidden
@@ -599,6 +621,8 @@ def main(argv: list[str] | None = None) -> int:
          ex.get("ratio"), "<=", 9.0, ""),
         (f"peak memory of the {biggest['cars'] if biggest else '?'}-car train, implicit (GiB)",
          biggest["peak_rss_mib"] / 1024.0 if biggest else None, "<", 1.0, ""),
+        ("implicit equations, stick gondola: time per step / (e)'s (issue 24)",
+         stick_cost(c), "<=", 1.5, ""),
     ]
     # profile contact (issue 23): validation/bench_profiles.py
     from bench_profiles import describe as describe_profiles
