@@ -11,7 +11,8 @@ without (``PYTHONDONTWRITEBYTECODE=1``, as in some sandboxes), the compiled code
 cache (one untimed run first writes it). For each: the command's wall and CPU time (user +
 system of the process, median of the repeats), and the CPU time of each phase inside one
 process (the least over the repeats: the phases' own cost, with the least of the other
-users' interference), timed by wrapping the functions that do them:
+users' interference), timed by wrapping the functions that do them (a phase inside
+another, as the compiled code's loading inside RK4's statics, counted in its own only):
 
 imports (railmbs, numpy, the command line), loading the vehicle and the track, the checks
 before the run, the compiled code from the cache (llvmlite's import included), statics, RK4's
@@ -66,15 +67,21 @@ for mod in sorted({m for m, _, _ in PHASES}):
     importlib.import_module(mod)
 phases["imports"] = time.process_time() - c0
 
+inner = []          # CPU of the wrapped calls inside the one running (counted once)
+
 def wrap(mod, name, label):
     m = sys.modules[mod]
     f = getattr(m, name)
     def timed(*a, **k):
         c = time.process_time()
+        inner.append(0.0)
         try:
             return f(*a, **k)
         finally:
-            phases[label] = phases.get(label, 0.0) + time.process_time() - c
+            spent = time.process_time() - c
+            phases[label] = phases.get(label, 0.0) + spent - inner.pop()
+            if inner:
+                inner[-1] += spent
     setattr(m, name, timed)
 
 for mod, name, label in PHASES:
