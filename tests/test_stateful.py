@@ -558,7 +558,7 @@ def test_valid_friction_circle_never_exceeded(engine):
     # Δ = −u (the body barely moves) runs on the circle of centre (A, 0): so does the slip,
     # of radius sqrt(A² − s²), s = |Δ − z| the elastic strain, T/k_s passed by at most what
     # one step adds at the onset of slip (c_s = 0: then it is held), A·Ω·dt (1.3 % of
-    # T/k_s at Ω = 4π/s, dt = 1e-4 s; RK4 passes it by 0.3 %, generalized-α by 1.1 %)
+    # T/k_s at Ω = 4π/s, dt = 1e-4 s; RK4 passes it by 0.3 %)
     strain = np.hypot(res.link_deformation("wedge_y") - res.state("wedge_y.slip"),
                       res.link_deformation("wedge_z") - res.state("wedge_z.slip"))[late]
     assert big_t / K_STICK * (1.0 - 1e-9) <= strain.min()
