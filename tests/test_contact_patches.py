@@ -281,9 +281,10 @@ def test_valid_lateral_force_continuous_across_the_takeover(pair):
     changes by no more per step than the stiffest Hertz contact allows: a patch of the
     table's largest Hertz constant C carrying the whole wheelset load along the steepest
     normal, N = 2 W / cos γ, has dN/dδ = 1.5·C^(2/3)·N^(1/3), and |∂δ/∂y| <= 1, twice for
-    the two wheels (measured 13 kN per step against a bound of ~90 kN). The single patch
-    of the rigid contact (the law before) breaks it by orders of magnitude. The force
-    reaches the flange's Nadal value tanγ·Q of the flanging wheel (frictionless)."""
+    the two wheels (measured 12.8 and 15.2 kN per step, new and worn, against bounds of
+    201 and 217 kN). The single patch of the rigid contact (the law before) breaks it
+    (4.8 and 6.2 MN in one step). The force climbs past half the flanging wheel's
+    frictionless Nadal value W·tanγ (541 and 589 kN at the sweep's end)."""
     table = shipped.shipped_table(pair)
     law = ProfileContactLaw(table, CarterPaper(0.3), R1520, GS, NU)
     k = _takeover(table, "right")
