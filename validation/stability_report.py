@@ -86,20 +86,59 @@ def _rig_hurwitz(model: rm.Model) -> float:
     own mass, yaw inertia, springs, contact geometry, conicity and its wheel load (half
     the weight of wheelset and dead load); the rig's roll and bounce do not couple in the
     linearisation at its equilibrium."""
+    creep = model.link("creep_R")
+    return _hurwitz(model, abs(creep.point[1]), creep.law.wheel_radius, creep.law.conicity)
+
+
+def _hurwitz(model: rm.Model, b: float, r0: float, g: float, k_extra: float = 0.0) -> float:
+    """:func:`_rig_hurwitz` for contact half-distance ``b`` (m), radius ``r0`` (m),
+    conicity ``g`` (-) and ``k_extra`` (N/m) beside the rig's lateral spring."""
     ws = model.body("wheelset")
     m, j = ws.mass, ws.inertia[2]
-    creep = model.link("creep_R")
-    b = abs(creep.point[1])
-    r0, g = creep.law.wheel_radius, creep.law.conicity
     load = model.total_mass * model.gravity / 2.0 / 1e3          # kN per wheel
     f = (235.0 * load - 2.4 * load ** 2 + 0.01 * load ** 3) * 1e3
-    ky = model.link("lateral_spring").law.stiffness
+    ky = model.link("lateral_spring").law.stiffness + k_extra
     kpsi = model.link("yaw_spring").law.stiffness
     alpha, beta, eps = 2 * f, 2 * f * b * b, 2 * f * b * g / r0
     p, q = m * beta + j * alpha, alpha * kpsi + beta * ky
     a0 = ky * kpsi + alpha * eps
     return math.sqrt(p * q * alpha * beta / (m * j * q * q + p * p * a0
                                              - p * q * (m * kpsi + j * ky)))
+
+
+def _rig_on_profiles(model: rm.Model) -> str:
+    """Why the profile rig's critical speed moved: the Hurwitz condition of
+    :func:`_rig_hurwitz` with the profile's conicity (the slope of its Δr at 0.5 mm, the
+    linearisation's) and its contact's lateral stiffness, measured in the static
+    equilibrium as how far the wheelset follows a 0.25 mm lateral shift of both rails
+    against its lateral spring."""
+    from railmbs.engines.base import get_engine
+
+    class Shifted(rm.Track):
+        def __init__(self) -> None:
+            super().__init__("both rails 0.25 mm right", 1.52)
+
+        def evaluate(self, channel, s):
+            s = np.asarray(s, dtype=float)
+            u = 0.25e-3 if channel.startswith("lateral_") else 0.0
+            return np.full_like(s, u), np.zeros_like(s)
+
+    wheel = next(link for link in model.links if link.is_contact)
+    table, r0, b = wheel.law.table, wheel.law.wheel_radius, abs(wheel.point[1])
+    g = float(table.interp(0.5e-3, "delta_r") / 1e-3)
+    eq = get_engine("equations")
+    i = model.dof_names().index("wheelset.y")
+    follow = float(eq.equilibrium(model, Shifted())[i] / 0.25e-3)
+    k_spring = model.link("lateral_spring").law.stiffness
+    k_contact = k_spring * follow / (1.0 - follow)
+    v0, v1 = _hurwitz(model, b, r0, g), _hurwitz(model, b, r0, g, k_contact)
+    return (f"why it moved: the profile's Δr slope at 0.5 mm gives the conicity {g:.4f} "
+            f"(the paper's rig: 0.05); the Hurwitz condition of the rig with it gives "
+            f"{v0:.2f} m/s, and with the contact's lateral stiffness {k_contact / 1e3:.0f} "
+            f"kN/m beside the {k_spring / 1e3:.0f} kN/m spring (the static wheelset follows "
+            f"{follow:.3f} of a lateral shift of both rails) {v1:.2f} m/s: the higher "
+            "conicity lowers it, the gravitational stiffness raises it again; the rest is "
+            "what the closed form leaves out (roll, the Hertz ellipse's creep, spin)")
 
 
 def _critical(entry: dict, friction: str, engine: str = "equations") -> tuple[float, str]:
@@ -423,6 +462,8 @@ def main(argv=None) -> int:
                     if not ok:
                         failures.append(f"rig, {e}: critical speed against Hurwitz {exact:.3f}")
                 md.append("")
+            if name == "wheelset_rig_profiles" and not friction:
+                md += [f"- {_rig_on_profiles(model)}", ""]
         entry["failures"] = failures[first_failure:]
         summary["vehicles"][name] = entry
         if not args.quick:     # kept, so that a later run of other vehicles keeps it

@@ -1,8 +1,9 @@
 """Every shipped vehicle over a shipped irregular track, in both engines.
 
 For each vehicle: a run from static equilibrium at its typical speed (gondola
-20 m/s, coach 40 m/s, rig 5 m/s) over the ORE B176 low-disturbance track, in the
-hand-derived equations (RK4) and in Exudyn (generalized-alpha), with checks a
+20 m/s, coach 40 m/s, rig 5 m/s) over the ORE B176 low-disturbance track of its gauge,
+in the hand-derived equations (RK4) and in Exudyn (generalized-alpha; the vehicles on
+profiles in the equations engine only, :data:`PROFILE_ENGINES`), with checks a
 rail engineer would make of the result:
 
 * the run finishes (no NaN, no divergence, no solver failure);
@@ -33,20 +34,42 @@ import numpy as np  # noqa: E402
 import railmbs as rm  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
-TRACK = ROOT / "vehicles" / "tracks" / "ore_b176_low_1520.yaml"
+TRACKS = {1.52: ROOT / "vehicles" / "tracks" / "ore_b176_low_1520.yaml",
+          1.435: ROOT / "vehicles" / "tracks" / "ore_b176_low_1435.yaml"}
+"""The ORE B176 low track of each gauge (the same irregularities)."""
 SPEEDS = {"gondola_loaded": 20.0, "gondola_empty": 20.0, "manchester_coach": 40.0,
-          "wheelset_rig": 5.0}
+          "wheelset_rig": 5.0,
+          # on profiles (issue 23), at the speeds of their constant-conicity files
+          "gondola_loaded_profiles": 20.0, "gondola_loaded_profiles_worn": 20.0,
+          "gondola_empty_profiles": 20.0, "gondola_empty_profiles_worn": 20.0,
+          "manchester_coach_profiles": 40.0, "wheelset_rig_profiles": 5.0}
 ENGINES = {"equations": dict(engine="equations", dt=1e-4),
            "exudyn": dict(engine="exudyn", dt=1e-3)}
-"""Step sizes: RK4 1e-4 s, within the stability limit of every shipped vehicle (the
-loaded gondola's is the smallest, 1.74e-4 s: its friction wedges in stick; 2e-4 s,
-used before, made that mode chatter); generalized-alpha at 1e-3 s agrees with
+"""Step sizes: RK4 1e-4 s, within the stability limit of every shipped constant-conicity
+vehicle (the loaded gondola's is the smallest, 1.74e-4 s: its friction wedges in stick;
+2e-4 s, used before, made that mode chatter); generalized-alpha at 1e-3 s agrees with
 1e-4 s to about 1 % (validation/bench.py)."""
+RK4_STEPS = (1e-4, 5e-5, 2e-5, 1e-5)
+"""s: RK4 runs at the first of these the engine accepts: on profiles the Hertz contact
+is stiff (the empty gondola on new 1520 profiles: limit 1.7e-5 s)."""
+PROFILE_ENGINES = ("equations",)
+"""Vehicles on profiles run in the equations engine only: Exudyn's profile contact costs
+minutes of CPU per simulated second (validation/profile_cases.py has the cross-checks)."""
+
+
+def track_for(model: rm.Model) -> rm.Track:
+    """The ORE track whose gauge the vehicle's wheelsets fit (railmbs.engines.gauge)."""
+    from railmbs.engines.gauge import gauge_mismatch
+
+    tracks = [rm.load_track(p) for p in TRACKS.values()]
+    return next((t for t in tracks if gauge_mismatch(model, t) is None), tracks[0])
 
 
 def wheel_channels(model: rm.Model) -> list[str]:
-    """The vertical contact link of every wheel (the load links of the creep links)."""
-    return [link.law.load_link for link in model.links if link.is_creep]
+    """The channel of every wheel's vertical contact force (railmbs.model.wheels)."""
+    from railmbs.model.wheels import wheel_contacts
+
+    return [c.normal for c in wheel_contacts(model)]
 
 
 def figures(model: rm.Model, res: rm.Results) -> dict:
@@ -72,19 +95,29 @@ def main(argv=None) -> int:
     ap.add_argument("--duration", type=float, default=10.0, help="simulated time (s)")
     ap.add_argument("--vehicles", default=",".join(SPEEDS))
     args = ap.parse_args(argv)
-    track = rm.load_track(TRACK)
     failures: list[str] = []
     print(f"{'vehicle':18s} {'engine':10s} {'wall s':>7s} {'P/P0 min':>8s} {'P/P0 max':>8s} "
           f"{'az rms':>7s} {'az peak':>7s} {'ay rms':>7s} {'ay peak':>7s}  (m/s²)")
     for name in [n for n in args.vehicles.split(",") if n]:
         model = rm.load(ROOT / "vehicles" / f"{name}.yaml")
+        track = track_for(model)
         found = {}
+        profiles = any(link.is_contact for link in model.links)
         for label, opts in ENGINES.items():
-            s = rm.RunSettings(duration=args.duration, output_interval=1e-3,
-                               speed=SPEEDS[name], **opts)
+            if profiles and label not in PROFILE_ENGINES:
+                print(f"{name:18s} {label:10s} not run (profiles: PROFILE_ENGINES)")
+                continue
             t0 = time.perf_counter()
             try:
-                res = rm.simulate(model, s, track)
+                for k, dt in enumerate(RK4_STEPS if label == "equations" else (opts["dt"],)):
+                    s = rm.RunSettings(duration=args.duration, output_interval=1e-3,
+                                       speed=SPEEDS[name], **{**opts, "dt": dt})
+                    try:
+                        res = rm.simulate(model, s, track)
+                        break
+                    except rm.ModelError as exc:
+                        if "RK4 stability limit" not in str(exc) or k == len(RK4_STEPS) - 1:
+                            raise
             except rm.SimulationError as exc:
                 failures.append(f"{name}/{label}: {exc}")
                 print(f"{name:18s} {label:10s} FAILED: {exc}")

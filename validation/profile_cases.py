@@ -1,0 +1,442 @@
+"""The shipped vehicles on profiles against their constant-conicity versions: the engine
+cross-checks and the cases that failed on the paper's contact (issue 23).
+
+1. **Cross-checks.** Every shipped profile vehicle, 10 s over the ORE B176 low track at
+   20 m/s (the 1435 mm copy of the track for the 1435 mm coach), the equations engine
+   against Exudyn with the verdict of ``railmbs validate`` (tolerance 1 % relative RMS;
+   a coordinate beyond it passes only if its difference falls at least as
+   amplitude^1.7 at a quarter of the irregularity and is not gross:
+   :mod:`railmbs.analysis.crosscheck`).
+2. **Cases**, each in both engines with the constant-conicity file and the profile file:
+
+   * ``coach_fra4``: the Manchester coach 20 s over FRA class 4 track (1435 mm) at 40 m/s;
+     passes when the run finishes and every wheelset stays within the contact geometry
+     (|y| < 15 mm against its rail: the contact tables end there; further out the wheel
+     is off its rail head);
+   * ``coach_r500``: the coach 20 s at the balance speed 22.2 m/s into the R = 500 m
+     curve (150 mm cant); passes when every wheelset stays within the geometric
+     flangeway (the lateral displacement at which the S1002/UIC60 1:40 contact angle
+     reaches the flange angle of :func:`railmbs.contact.geometry.ContactTable.
+     flange_contact_y`);
+   * ``<gondola>_r350``, ``<gondola>_r650``: both gondolas 20 s at 15 m/s through the
+     R = 350 m and R = 650 m curves; pass as ``coach_fra4`` (finish, on the rails);
+   * ``gondola_empty_hunt``: the empty gondola 20 s on perfect track at 10 m/s after a
+     6 mm lateral kick of its first wheelset (the large kick of the stability report's
+     bifurcation runs, where the constant-conicity car hunts on its flange stops);
+     passes when the oscillation decays or stays inside the flangeway.
+
+   The lateral displacement of a wheelset against its rail is the wheelset's y less
+   the rail's (the lateral track mass, or the track's lateral input at the wheel,
+   s = x + V·t), per wheel; the flangeway is that of the profile pair of the profile
+   file (the same for its constant-conicity twin, whose model has a flange stop at
+   ±7 mm (gondolas) or no flange at all (coach)).
+
+Every run is recorded in ``profile_cases.json`` (merged: ``--only`` reruns some and keeps
+the others), ``PROFILE_CASES.md`` is written from it with each case, engine, pass/fail
+and, for a failure, what the run shows (and the cause found, :data:`CAUSES`).
+
+    python3 validation/profile_cases.py [--only PATTERN,...] [--skip-exudyn-profiles]
+        [--crosschecks] [--out validation/report]
+"""
+
+from __future__ import annotations
+
+import argparse
+import fnmatch
+import json
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+os.environ.setdefault("MPLBACKEND", "Agg")
+os.environ.setdefault("EXUDYN_SUPPRESS_UI_WINDOW_OPEN", "1")
+
+import numpy as np  # noqa: E402
+
+import railmbs as rm  # noqa: E402
+from railmbs.analysis.crosscheck import amplitude_check, crosscheck  # noqa: E402
+from railmbs.analysis.hunting import classify  # noqa: E402
+from railmbs.engines.base import versions  # noqa: E402
+from railmbs.model.wheels import wheel_contacts  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+TRACKS = ROOT / "vehicles" / "tracks"
+
+CROSSCHECKS = {  # profile vehicle: track file (10 s at 20 m/s)
+    "wheelset_rig_profiles": "ore_b176_low_1520.yaml",
+    "gondola_loaded_profiles": "ore_b176_low_1520.yaml",
+    "gondola_loaded_profiles_worn": "ore_b176_low_1520.yaml",
+    "gondola_empty_profiles": "ore_b176_low_1520.yaml",
+    "gondola_empty_profiles_worn": "ore_b176_low_1520.yaml",
+    "manchester_coach_profiles": "ore_b176_low_1435.yaml",
+}
+CROSSCHECK_SPEED, CROSSCHECK_DURATION, CROSSCHECK_TOLERANCE = 20.0, 10.0, 0.01
+
+CASES = {  # name: (vehicle base, track file or None, speed m/s, duration s, kick m, check)
+    "coach_fra4": ("manchester_coach", "fra_class_4_1435.yaml", 40.0, 20.0, 0.0, "on_rails"),
+    "coach_r500": ("manchester_coach", "curve_r500_1435.yaml", 22.2, 20.0, 0.0, "flangeway"),
+    "gondola_loaded_r350": ("gondola_loaded", "curve_r350_1520.yaml", 15.0, 20.0, 0.0,
+                            "on_rails"),
+    "gondola_loaded_r650": ("gondola_loaded", "curve_r650_1520.yaml", 15.0, 20.0, 0.0,
+                            "on_rails"),
+    "gondola_empty_r350": ("gondola_empty", "curve_r350_1520.yaml", 15.0, 20.0, 0.0,
+                           "on_rails"),
+    "gondola_empty_r650": ("gondola_empty", "curve_r650_1520.yaml", 15.0, 20.0, 0.0,
+                           "on_rails"),
+    "gondola_empty_hunt": ("gondola_empty", None, 10.0, 20.0, 6e-3, "hunting"),
+}
+VARIANTS = {"constant conicity": "", "profiles": "_profiles"}
+ENGINES = {"equations": dict(engine="equations", dt=1e-4),
+           "exudyn": dict(engine="exudyn", dt=5e-4)}
+"""RK4 at 1e-4 s (the shipped vehicles' stability limit, validation/vehicle_runs.py);
+Exudyn's generalized-alpha at its default 5e-4 s (validation/stability_report.py)."""
+RK4_STEPS = (1e-4, 5e-5, 2e-5, 1e-5)
+"""s: RK4 runs at the first of these the engine accepts (it refuses a step beyond the
+stability limit of the equations linearised at the start). On profiles the Hertz contact
+is stiff: the rig's limit at 10 m/s is 9.8e-5 s, the empty gondola's on new 1520
+profiles 1.7e-5 s (stiffest mode -1.64e5 1/s, mostly ws1_rail_y_R.y); the implicit
+solver stops at t = 0 on that vehicle (singular Newton matrix)."""
+ON_RAILS = 0.015
+"""m: the shipped contact tables cover |y| <= 15 mm; beyond, the wheel is off its rail
+head (the flange is climbed or the wheel has dropped inside) and the table is clamped."""
+
+_NO_FLANGE_FRA = (
+    "the paper's contact has no flange (manchester_coach.yaml: 'only small amplitudes are "
+    "meaningful'): the static start (creep off) already puts ws1 22.6 mm off its rail "
+    "(FRA class 4 alignment, 18.6 mm RMS), nothing brings it back once the creep forces "
+    "saturate; the wheelsets are 90 mm off at 1 s, metres off by 2-3 s, and the run stops "
+    "when ws1 is 10 m off (equations 6.96 s, Exudyn 7.06 s: the two engines agree on the "
+    "failure)")
+CAUSES: dict[str, str] = {
+    "coach_fra4/constant conicity/equations": _NO_FLANGE_FRA,
+    "coach_fra4/constant conicity/exudyn": _NO_FLANGE_FRA,
+    "coach_fra4/profiles/equations": (
+        "a derailment in the first 0.3 s, driven by the track's cross level. At the static "
+        "start both wheelsets of bogie 1 are on their left flanges' side with unloaded left "
+        "wheels (ws1 17.9 kN, ws2 13.8 kN; mean 49.6 kN; ws2's left wheel sits 6.39 mm "
+        "left of its rail, the flangeway is 6.3 mm); ws1's left wheel is off its rail "
+        "from 0.02 s (Q = 0 but for two short impacts) while ws1 moves right against its "
+        "right rail (8.1 mm at 0.17 s, 12.8 mm at 0.23 s, 16.1 mm at 0.25 s, beyond the "
+        "contact table's 15 mm): it climbs the right rail; the run then diverges (RK4 at "
+        "2e-5 s, the engine's limit there 4.4e-5 s). "
+        "The same run with the track's parts left out one at a time (the generator draws "
+        "each part's phases separately, so the others stay the same): without the gauge "
+        "part it fails at 0.34 s, without the cross level it runs (3 s checked), with only "
+        "the alignment it runs, with vertical, cross level and gauge it fails at 0.29 s: "
+        "the cross level (5.5 mm RMS in this realisation; the FRA cross-level form is "
+        "provisional, railmbs.track.spectra) is what derails it. Two further facts: 40 m/s "
+        "is above FRA class 4's passenger limit, 80 mph = 35.8 m/s (49 CFR 213.9(a)); and "
+        "the profile link answers a rail height difference with a lateral shift that the "
+        "tilt of the load does not explain: the profile rig's static wheelset moves 1.47 "
+        "mm towards the lower rail for a 0.25 mm cross level (linear: 0.294 mm for 0.05 "
+        "mm; both engines alike), where its lateral stiffness (a 0.25 mm shift of both "
+        "rails moves it 0.129 mm: contact 107 kN/m beside the 100 kN/m spring) makes that "
+        "0.30 kN, 8.5 times the 36 N of its 229 kN load tilted by the rails' 0.158 mrad. "
+        "Suspected: the approach's lateral gradient off the rigid contact "
+        "(railmbs/model/wheelrail.py: the y-derivatives of the arm and of cos γ times "
+        "θ − θ0 and z − z0, which a rail height difference keeps non-zero), a first-order "
+        "error in the rails' roll; to be checked by the contact law's owners. Not tuned"),
+    "coach_r500/constant conicity/equations": (
+        "the paper's contact has no flange: the wheelsets run 55 mm (8.7 flangeways) "
+        "outwards in the curve (quasi-static at balance speed 12.9-22.9 mm, "
+        "validation/report/curving.md); on profiles the same coach stays inside"),
+    "coach_r500/constant conicity/exudyn": "as in the equations engine (55.1 mm)",
+    "gondola_loaded_r350/constant conicity/equations": (
+        "the known limit of the paper's gondola in a tight curve "
+        "(validation/report/curving.md, 'friction-only bogie yaw'): its bolsters are held "
+        "in yaw by the centre bowls' regularised dry friction only, which cannot stick; the "
+        "bogies turn slowly under the curving moment and the side frame runs away "
+        "(b1_side_frame_L.x = -10 m at 14.16 s)"),
+}
+"""Causes found for failing runs (key ``case/variant/engine``), with their evidence
+(the runs and experiments named in each)."""
+
+
+# ------------------------------------------------------------------ measuring
+def flangeway(model: rm.Model) -> tuple[float, float, str]:
+    """The flangeway (m, to the right and to the left) of a vehicle and where it comes
+    from: a profile file's pair (where its contact angle reaches the flange), a
+    constant-conicity file's flange stops (their free play), or, without either, the
+    profile pair of its ``_profiles`` twin (the geometric flangeway of the real wheel)."""
+    laws = [link.law for link in model.links if getattr(link, "is_contact", False)]
+    stops = {c.side: model.link(f).law for c in wheel_contacts(model) for f in c.flanges}
+    if not laws and stops:
+        gap = {k: min(abs(v) for v in (law.delta_l, law.delta_r) if math.isfinite(v))
+               for k, law in stops.items()}
+        return gap["R"], gap["L"], "the model's flange stops"
+    if not laws:
+        twin = ROOT / "vehicles" / f"{model.name}_profiles.yaml"
+        laws = [link.law for link in rm.load(twin).links if getattr(link, "is_contact", False)]
+    table = laws[0].table
+    right, left = table.flange_contact_y()
+    meta = table.meta
+    pair = f"{meta.get('wheel_right', '?').split(chr(39))[1]}/" \
+           f"{meta.get('rail_right', '?').split(chr(39))[1]}"
+    return right, left, pair
+
+
+def relative_lateral(model: rm.Model, res: rm.Results, track: rm.Track | None,
+                     speed: float) -> dict[str, np.ndarray]:
+    """Per wheel (``wheelset/R`` or ``/L``): the wheelset's lateral displacement against
+    its rail (m), y_wheelset − y_rail, the rail a lateral track mass or the track's
+    lateral input at the wheel (s = x + V·t)."""
+    out = {}
+    for c in wheel_contacts(model):
+        y = res.coordinate(c.wheelset, "y")
+        if c.rail != "ground" and model.body(c.rail).is_free("y"):
+            rail = res.coordinate(c.rail, "y")
+        elif track is not None:
+            channel = "lateral_right" if c.side == "R" else "lateral_left"
+            rail = track.evaluate(channel, c.point[0] + speed * res.time)[0]
+        else:
+            rail = np.zeros_like(y)
+        out[f"{c.wheelset}/{c.side}"] = y - rail
+    return out
+
+
+def wheel_load_range(model: rm.Model, res: rm.Results) -> tuple[float, float]:
+    """Smallest and largest wheel load over the run, relative to the first output."""
+    q = np.array([res.link_force(c.normal) for c in wheel_contacts(model)]).T
+    ratio = q / q[0]
+    return float(ratio.min()), float(ratio.max())
+
+
+def measure(case: str, model: rm.Model, res: rm.Results, track: rm.Track | None,
+            speed: float, duration: float) -> dict:
+    """The figures of one finished (or part-finished) run."""
+    rel = relative_lateral(model, res, track, speed)
+    right, left, pair = flangeway(model)
+    per = {}
+    worst_ratio = -math.inf
+    for name, y in rel.items():
+        side = name.rsplit("/", 1)[1]
+        # towards this wheel's flange: moving right brings the right wheel's flange
+        # (inboard of the right rail) against the rail's gauge face
+        towards = y if side == "R" else -y
+        way = right if side == "R" else left
+        per[name] = {"max_abs_mm": float(np.abs(y).max() * 1e3),
+                     "towards_flange_mm": float(towards.max() * 1e3)}
+        worst_ratio = max(worst_ratio, float(towards.max() / way))
+    lo, hi = wheel_load_range(model, res)
+    out = {"t_end_s": float(res.time[-1]),
+           "max_abs_y_mm": max(p["max_abs_mm"] for p in per.values()),
+           "flangeway_mm": [right * 1e3, left * 1e3], "flangeway_pair": pair,
+           "flange_ratio": worst_ratio, "wheel_load_min": lo, "wheel_load_max": hi,
+           "per_wheel": per}
+    wheelsets = [b.name for b in model.bodies if b.kind.value == "wheelset"]
+    y = np.array([res.coordinate(w, "y") for w in wheelsets]).T
+    last, prev, status = classify(y, float(res.time[-1]))
+    out["oscillation"] = {"status": status, "last_quarter_mm": [float(a * 1e3) for a in last],
+                          "previous_quarter_mm": [float(a * 1e3) for a in prev]}
+    yaw = np.array([res.coordinate(w, "yaw") for w in wheelsets]).T
+    out["max_abs_yaw_mrad"] = float(np.abs(yaw).max() * 1e3)
+    return out
+
+
+def verdict(check: str, rec: dict) -> tuple[bool, str]:
+    """Pass or fail of a run and the one-line reason."""
+    if rec.get("error"):
+        return False, f"failed at t = {rec.get('t_end_s', float('nan')):.2f} s: {rec['error']}"
+    way = min(rec["flangeway_mm"])
+    y = rec["max_abs_y_mm"]
+    if check == "on_rails":
+        ok = y < ON_RAILS * 1e3
+        return ok, (f"finished; largest |y| against the rail {y:.2f} mm "
+                    f"({'within' if ok else 'BEYOND'} the ±{ON_RAILS * 1e3:g} mm of the "
+                    f"contact geometry; flangeway ±{way:.1f} mm)")
+    if check == "flangeway":
+        r = rec["flange_ratio"]
+        ok = r <= 1.0
+        return ok, (f"finished; largest displacement towards a flange "
+                    f"{r * way:.2f} mm against the flangeway {way:.1f} mm ({r:.2f} of it)")
+    osc = rec["oscillation"]
+    amp = max(osc["last_quarter_mm"])
+    ok = osc["status"] == "decays" or rec["flange_ratio"] < 1.0 and amp < way
+    return ok, (f"finished; {osc['status']}, last-quarter amplitude {amp:.2f} mm, "
+                f"towards a flange {rec['flange_ratio']:.2f} of the flangeway {way:.1f} mm")
+
+
+# ------------------------------------------------------------------ running
+def run_case(case: str, variant: str, engine: str) -> dict:
+    """One run of a case; its record (figures, or the error and what ran before it)."""
+    base, track_file, speed, duration, kick, _ = CASES[case]
+    model = rm.load(ROOT / "vehicles" / f"{base}{VARIANTS[variant]}.yaml")
+    track = rm.load_track(TRACKS / track_file) if track_file else None
+    first = next(b.name for b in model.bodies if b.kind.value == "wheelset")
+    rec: dict = {"case": case, "variant": variant, "engine": engine,
+                 "vehicle": f"{base}{VARIANTS[variant]}", "track": track_file or "perfect",
+                 "speed_m_s": speed, "duration_s": duration, "kick_m": kick,
+                 "load_average": os.getloadavg()[0]}
+    steps = RK4_STEPS if engine == "equations" else (ENGINES[engine]["dt"],)
+    t0 = time.perf_counter()
+    try:
+        for k, dt in enumerate(steps):
+            settings = rm.RunSettings(duration=duration, output_interval=1e-3, speed=speed,
+                                      perturbation={f"{first}.y": kick} if kick else None,
+                                      **{**ENGINES[engine], "dt": dt})
+            rec["dt_s"] = dt
+            try:
+                res = rm.simulate(model, settings, track)
+                break
+            except rm.ModelError as exc:
+                if "RK4 stability limit" not in str(exc) or k == len(steps) - 1:
+                    raise
+    except rm.SimulationError as exc:
+        rec["wall_s"] = time.perf_counter() - t0
+        rec["error"] = str(exc).splitlines()[0]
+        part = getattr(exc, "results", None)
+        if part is not None and len(part.time) > 1:
+            rec.update({k: v for k, v in measure(case, model, part, track, speed,
+                                                 duration).items()})
+        else:
+            rec["t_end_s"] = float("nan")
+        return rec
+    rec["wall_s"] = time.perf_counter() - t0
+    rec.update(measure(case, model, res, track, speed, duration))
+    return rec
+
+
+def run_crosscheck(name: str) -> dict:
+    """``railmbs validate`` of one profile vehicle: its table rows and verdict."""
+    model = rm.load(ROOT / "vehicles" / f"{name}.yaml")
+    track = rm.load_track(TRACKS / CROSSCHECKS[name])
+    s = rm.RunSettings(duration=CROSSCHECK_DURATION, output_interval=1e-3,
+                       speed=CROSSCHECK_SPEED)
+    rec: dict = {"vehicle": name, "track": CROSSCHECKS[name], "speed_m_s": CROSSCHECK_SPEED,
+                 "duration_s": CROSSCHECK_DURATION, "load_average": os.getloadavg()[0]}
+    try:
+        cc = crosscheck(model, track, s, tolerance=CROSSCHECK_TOLERANCE)
+        if not cc.within_tolerance:
+            amplitude_check(cc, model, track, s)
+    except rm.SimulationError as exc:
+        rec.update(passed=False, error=str(exc).splitlines()[0])
+        return rec
+    worst = cc.worst
+    rec.update(passed=bool(cc.passed), wall_s=dict(cc.wall_times),
+               worst=f"{worst.body}.{worst.coordinate}", worst_relative=worst.relative,
+               beyond=[{"coordinate": f"{a.row.body}.{a.row.coordinate}",
+                        "relative": a.row.relative, "exponent": a.exponent,
+                        "passed": bool(a.passed)} for a in cc.amplitude])
+    ref = cc.runs["equations"]
+    ws = next(b.name for b in model.bodies if b.kind.value == "wheelset")
+    rec["equations_max_abs_y_mm"] = float(np.abs(ref.coordinate(ws, "y")).max() * 1e3)
+    rec["exudyn_max_abs_y_mm"] = float(np.abs(cc.runs["exudyn"].coordinate(ws, "y"))
+                                       .max() * 1e3)
+    return rec
+
+
+# ------------------------------------------------------------------ the report
+def _key(case: str, variant: str, engine: str) -> str:
+    return f"{case}/{variant}/{engine}"
+
+
+def write_report(data: dict, out: Path) -> None:
+    """PROFILE_CASES.md from the recorded runs."""
+    md = ["# Shipped vehicles on profiles: cross-checks and the cases that failed", "",
+          f"Written by `python3 validation/profile_cases.py` from `profile_cases.json` "
+          f"(railmbs {data.get('railmbs', '?')}, {data.get('versions', '')}). Each run's "
+          "wall time was taken at the load average given (the machine has 2 cores shared "
+          "with other work).", "",
+          "## 1. Engines on every profile vehicle: 10 s over ORE B176 low at 20 m/s", "",
+          "`railmbs validate` (equations RK4 against Exudyn generalized-alpha; tolerance 1 % "
+          "relative RMS, then the amplitude check). The 1435 mm coach runs over "
+          "`ore_b176_low_1435.yaml`, the same irregularities on standard gauge.", "",
+          "| vehicle | track | verdict | worst coordinate (rel. RMS) | beyond 1 %: exponent "
+          "| max abs y of the first wheelset, equations / Exudyn (mm) | wall (s) |",
+          "|---|---|---|---|---|---|---|"]
+    for name in CROSSCHECKS:
+        r = data["crosschecks"].get(name)
+        if r is None:
+            md.append(f"| {name} | {CROSSCHECKS[name]} | not run | | | | |")
+            continue
+        if r.get("error"):
+            md.append(f"| {name} | {r['track']} | FAILED: {r['error']} | | | | |")
+            continue
+        beyond = ", ".join(f"{b['coordinate']} {b['exponent']:.2f}"
+                           f"{'' if b['passed'] else ' (fails)'}" for b in r["beyond"]) or "—"
+        wall = ", ".join(f"{k} {v:.0f}" for k, v in r["wall_s"].items())
+        md.append(f"| {name} | {r['track']} | {'passed' if r['passed'] else 'FAILED'} | "
+                  f"{r['worst']} ({r['worst_relative']:.2e}) | {beyond} | "
+                  f"{r['equations_max_abs_y_mm']:.2f} / {r['exudyn_max_abs_y_mm']:.2f} | "
+                  f"{wall} (load {r['load_average']:.1f}) |")
+    md += ["", "## 2. The cases that failed on the paper's contact", "",
+           "Each case in both engines, with the constant-conicity file (the paper's "
+           "contact) and the profile file. y: a wheelset's lateral displacement against its "
+           "rail; flangeway: where the profile pair's contact angle reaches the flange "
+           "(module docstring of the script).", ""]
+    for case, (base, track, speed, duration, kick, check) in CASES.items():
+        md += [f"### {case}: {base}, {track or 'perfect track'}, {speed:g} m/s, "
+               f"{duration:g} s" + (f", {kick * 1e3:g} mm kick" if kick else ""), "",
+               "| contact | engine | verdict | what the run shows | Q/Q0 min-max | "
+               "max abs yaw (mrad) | wall (s) |", "|---|---|---|---|---|---|---|"]
+        causes = []
+        for variant in VARIANTS:
+            for engine in ENGINES:
+                k = _key(case, variant, engine)
+                r = data["cases"].get(k)
+                if r is None:
+                    md.append(f"| {variant} | {engine} | not run | | | | |")
+                    continue
+                ok, why = verdict(check, r)
+                loads = (f"{r['wheel_load_min']:.2f}-{r['wheel_load_max']:.2f}"
+                         if "wheel_load_min" in r else "")
+                yaw = f"{r['max_abs_yaw_mrad']:.1f}" if "max_abs_yaw_mrad" in r else ""
+                md.append(f"| {variant} | {engine} | {'pass' if ok else 'FAIL'} | {why} | "
+                          f"{loads} | {yaw} | {r['wall_s']:.0f} (load "
+                          f"{r['load_average']:.1f}) |")
+                if not ok and k in CAUSES:
+                    causes.append(f"- {variant}, {engine}: {CAUSES[k]}")
+        md += ["", *causes, ""] if causes else [""]
+    (out / "PROFILE_CASES.md").write_text("\n".join(md), encoding="utf-8")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default=str(ROOT / "validation" / "report"))
+    ap.add_argument("--only", default="*",
+                    help="comma-separated patterns of case/variant/engine to run (fnmatch), "
+                         "e.g. 'coach_*/*/equations'; 'none' only rewrites the report")
+    ap.add_argument("--skip-exudyn-profiles", action="store_true",
+                    help="leave out Exudyn runs of profile vehicles (minutes each)")
+    ap.add_argument("--crosschecks", default="",
+                    help="comma-separated profile vehicles to cross-check ('all': every one)")
+    args = ap.parse_args(argv)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "profile_cases.json"
+    data = json.loads(path.read_text()) if path.is_file() else {}
+    data.setdefault("cases", {})
+    data.setdefault("crosschecks", {})
+    data.update(railmbs=rm.__version__, versions=versions())
+    patterns = [p for p in args.only.split(",") if p and p != "none"]
+    for case in CASES:
+        for variant in VARIANTS:
+            for engine in ENGINES:
+                k = _key(case, variant, engine)
+                if not any(fnmatch.fnmatch(k, p) for p in patterns):
+                    continue
+                if args.skip_exudyn_profiles and engine == "exudyn" and variant == "profiles":
+                    continue
+                rec = run_case(case, variant, engine)
+                ok, why = verdict(CASES[case][5], rec)
+                print(f"{k}: {'pass' if ok else 'FAIL'}: {why} ({rec['wall_s']:.0f} s)",
+                      flush=True)
+                data["cases"][k] = rec
+                path.write_text(json.dumps(data, indent=1), encoding="utf-8")
+    names = list(CROSSCHECKS) if args.crosschecks == "all" else \
+        [n for n in args.crosschecks.split(",") if n]
+    for name in names:
+        rec = run_crosscheck(name)
+        print(f"crosscheck {name}: {'passed' if rec.get('passed') else 'FAILED'} "
+              f"{rec.get('error', '')}", flush=True)
+        data["crosschecks"][name] = rec
+        path.write_text(json.dumps(data, indent=1), encoding="utf-8")
+    write_report(data, out)
+    print(f"report: {out / 'PROFILE_CASES.md'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
