@@ -138,6 +138,10 @@ CAUSES: dict[str, str] = {
         "(railmbs/model/wheelrail.py: the y-derivatives of the arm and of cos γ times "
         "θ − θ0 and z − z0, which a rail height difference keeps non-zero), a first-order "
         "error in the rails' roll; to be checked by the contact law's owners. Not tuned"),
+    "coach_fra4/profiles/exudyn": (
+        "Exudyn's static solver gives up at the start (its Jacobian not factorised): the "
+        "equations engine's statics find the start above, with ws2's left wheel on its "
+        "flange and a wheel at 0.28 of the mean load; the two engines part already there"),
     "coach_r500/constant conicity/equations": (
         "the paper's contact has no flange: the wheelsets run 55 mm (8.7 flangeways) "
         "outwards in the curve (quasi-static at balance speed 12.9-22.9 mm, "
@@ -197,9 +201,10 @@ def relative_lateral(model: rm.Model, res: rm.Results, track: rm.Track | None,
 
 
 def wheel_load_range(model: rm.Model, res: rm.Results) -> tuple[float, float]:
-    """Smallest and largest wheel load over the run, relative to the first output."""
+    """Smallest and largest wheel load over the run, relative to the mean wheel load of
+    the first output (a kicked start may begin with a wheel unloaded)."""
     q = np.array([res.link_force(c.normal) for c in wheel_contacts(model)]).T
-    ratio = q / q[0]
+    ratio = q / np.mean(q[0])
     return float(ratio.min()), float(ratio.max())
 
 
@@ -402,6 +407,9 @@ def main(argv=None) -> int:
                     help="leave out Exudyn runs of profile vehicles (minutes each)")
     ap.add_argument("--crosschecks", default="",
                     help="comma-separated profile vehicles to cross-check ('all': every one)")
+    ap.add_argument("--merge", default="",
+                    help="comma-separated profile_cases.json files of other runs (e.g. run "
+                         "in parallel with another --out) whose records are taken in")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -409,6 +417,10 @@ def main(argv=None) -> int:
     data = json.loads(path.read_text()) if path.is_file() else {}
     data.setdefault("cases", {})
     data.setdefault("crosschecks", {})
+    for other in [Path(p) for p in args.merge.split(",") if p]:
+        more = json.loads(other.read_text(encoding="utf-8"))
+        for part in ("cases", "crosschecks"):
+            data[part].update(more.get(part, {}))
     data.update(railmbs=rm.__version__, versions=versions())
     patterns = [p for p in args.only.split(",") if p and p != "none"]
     for case in CASES:

@@ -69,6 +69,13 @@ function (a table lookup tree per column and wheel) costs about 12 s of CPU per 
 second of the rig alone (0.5 s in 18.8 s wall at load 13), so the 20 s bifurcation runs
 of the profile vehicles are the equations engine's; their linear analysis is in both."""
 NONLINEAR_DT = {**{name: 5e-5 for name in NONLINEAR_ENGINES}, "gondola_empty_profiles": 1e-5}
+LINEAR_ONLY = {n: "RK4 needs 1e-5 s on the gondolas' profile contact (the loaded car's limit "
+                  "in a bifurcation run 1.37e-5 s, the empty car's 1.7e-5 s), 2e6 steps a 20 s "
+                  "run: 10-12 runs a vehicle did not fit the session (the empty car's 20 s "
+                  "kicked run at 10 m/s took 207 s at load 15, validation/profile_cases.py)"
+               for n in ("gondola_loaded_profiles", "gondola_loaded_profiles_worn",
+                         "gondola_empty_profiles", "gondola_empty_profiles_worn")}
+"""Profile vehicles whose nonlinear runs are left out, and why."""
 """s: RK4 steps other than DT's. On profiles the Hertz contact is stiff: the rig's RK4
 limit at 10 m/s is 9.8e-5 s (stiffest mode -2.85e4 1/s, its wheelset's y; the engine
 refuses 1e-4 s), the empty gondola's on new 1520 profiles 1.7e-5 s (-1.64e5 1/s, mostly a
@@ -156,6 +163,8 @@ def _critical(entry: dict, friction: str, engine: str = "equations") -> tuple[fl
 
 def _nonlinear(entry: dict, engine: str = "equations", friction: str = "off"
                ) -> tuple[float, str]:
+    if "nonlinear" not in entry[f"friction_{friction}"]:
+        return math.nan, "not run"
     res = entry[f"friction_{friction}"]["nonlinear"]["results"][engine]
     v = res["critical_m_s"]
     if v is None:
@@ -228,8 +237,10 @@ def _merge(head: list[str], summary: dict, out: Path) -> tuple[list[str], list[s
 
 
 def _conicity_of(model: rm.Model) -> str:
-    """The contact of a vehicle in words: its constant conicity, or its profile pair and
-    that pair's EN 15302 equivalent conicity at 3 mm (railmbs.contact.conicity)."""
+    """The contact of a vehicle in words: its constant conicity, or its profile pair, the
+    conicity its linearisation sees (Δr/2y at 0.1 mm: the table's slope at the centred
+    wheelset) and the pair's EN 15302 equivalent conicity at 3 mm
+    (railmbs.contact.conicity)."""
     from railmbs.contact.conicity import equivalent_conicity
 
     for link in model.links:
@@ -239,7 +250,8 @@ def _conicity_of(model: rm.Model) -> str:
             c = equivalent_conicity(t.y, t.delta_r, [3e-3]).tan_gamma_e[0]
             pair = "/".join(t.meta.get(k, "?").split("'")[1] for k in ("wheel_right",
                                                                          "rail_right"))
-            return f"profiles {pair}, tanγe(3 mm) = {c:.3f}"
+            slope = float(t.interp(1e-4, "delta_r") / 2e-4)
+            return f"profiles {pair}, Δr/2y(0.1 mm) = {slope:.3f}, tanγe(3 mm) = {c:.3f}"
         if link.is_creep:
             return f"constant conicity {law.conicity:g}"
     return "no wheel-rail contact"
@@ -272,7 +284,17 @@ def _profiles_beside_paper(vehicles: dict) -> list[str]:
             "NONLINEAR_ENGINES). The profile's equivalent conicity (EN 15302, 3 mm "
             "amplitude, from its contact table) stands beside the paper's constant one.",
             "", "| vehicle | contact | linear, friction off | linear, friction stick | "
-            "nonlinear |", "|---|---|---|---|---|", *rows, ""]
+            "nonlinear |", "|---|---|---|---|---|", *rows, "",
+            "What moved and why: the linear critical speed follows the conicity the "
+            "linearisation sees, the slope of Δr at the centred wheelset (Δr/2y at 0.1 mm), "
+            "and the gravitational stiffness the profiles add; the equivalent conicity at "
+            "3 mm is what a hunting wheelset sees. S1002/UIC60 1:40 has a contact-point jump "
+            "0.2-0.5 mm off centre (../shared/CONTACT.md §2): its centre slope (0.111) is "
+            "below the paper's 0.15 and its 3 mm equivalent conicity (0.184) above, so the "
+            "coach's linear critical speed rises while large motions see a steeper "
+            "contact. The new 1520 pair is nearly conical (0.118 at every amplitude, 2.4 "
+            "times the paper's 0.05): the rig's critical speed falls (its section gives "
+            "the closed form).", ""]
 
 
 def _mode(entry: dict) -> str:
@@ -410,6 +432,8 @@ def main(argv=None) -> int:
             nonlinear = None if friction and not stick else NonlinearSettings(
                 "bifurcation", nl_speeds, duration=duration,
                 dt=NONLINEAR_DT.get(name, DT["equations"]), engine_dt={"exudyn": DT["exudyn"]})
+            if name in LINEAR_ONLY:
+                nonlinear = None
             only = NONLINEAR_ENGINES.get(name)
             st = study(model, speeds, ("equations",) if stick else ("equations", "exudyn"),
                        friction=friction, nonlinear=None if only else nonlinear)
@@ -430,6 +454,8 @@ def main(argv=None) -> int:
                             "statics leaves them); equations engine only (STICK in "
                             "validation/stability_report.py)")
             print("\n".join(lines) + f"\n({wall:.0f} s)")
+            if name in LINEAR_ONLY and not friction:
+                lines.append(f"nonlinear runs not made: {LINEAR_ONLY[name]}")
             md += [f"### dry friction {tag}", "", *[f"- {l}" for l in lines], "",
                    f"![damping]({folder.relative_to(out)}/damping.png)", ""]
             if st.nonlinear:
