@@ -43,7 +43,7 @@ from pathlib import Path
 
 import numpy as np
 
-from railmbs.cachedir import atomic_write, cache_root
+from railmbs.cachedir import atomic_write, cache_root, mark_used, write_cached
 from railmbs.contact.profiles import Profile, contact_range
 from railmbs.contact.zones import flange_split, zone_contact
 from railmbs.errors import ModelError
@@ -590,7 +590,8 @@ def table_key(wheelset: Wheelset, rails: Rails, y: np.ndarray, smoothing: float)
 
 
 def cache_dir() -> Path:
-    """Where tables are cached: ``contact/`` under :func:`railmbs.cachedir.cache_root`."""
+    """Where tables are cached: ``contact/`` under :func:`railmbs.cachedir.cache_root`
+    (trimmed with the other caches, :func:`railmbs.cachedir.trim`)."""
     return cache_root() / "contact"
 
 
@@ -629,7 +630,9 @@ def contact_table(wheelset: Wheelset, rails: Rails, y_max: float = 0.015,
         try:
             with np.load(path) as z:
                 data = {k: z[k] for k in z.files if k != "y"}
-                return ContactTable(y=z["y"], data=data, meta=meta)
+                found = ContactTable(y=z["y"], data=data, meta=meta)
+            mark_used(path)                # trimmed last (railmbs.cachedir.trim)
+            return found
         except (OSError, ValueError, KeyError):
             pass                           # a damaged cache entry is recomputed
     curves: dict[int, _Curve] = {}
@@ -657,10 +660,7 @@ def contact_table(wheelset: Wheelset, rails: Rails, y_max: float = 0.015,
         import io
         buf = io.BytesIO()
         np.savez(buf, y=y, **data)
-        try:
-            atomic_write(path, buf.getvalue())
-        except OSError:
-            pass                           # a read-only cache is not an error
+        write_cached(path, buf.getvalue())  # trims every cache; read-only: not an error
     return table
 
 

@@ -34,12 +34,15 @@ from typing import Any, Callable
 
 import numpy as np
 
-from railmbs.cachedir import (  # noqa: F401 (CACHE_ENV, NO_CACHE_ENV, enabled: re-exported)
+from railmbs.cachedir import (  # noqa: F401 (some names only re-exported)
     CACHE_ENV,
+    MAX_BYTES,
     NO_CACHE_ENV,
-    atomic_write,
     cache_root,
     enabled,
+    mark_used,
+    trim,
+    write_cached,
 )
 from railmbs.version import __version__
 from railmbs.version import source_digest as version_source_digest
@@ -47,12 +50,6 @@ from railmbs.version import source_digest as version_source_digest
 
 MAGIC = b"railmbs compiled code cache 1\n"
 """First bytes of a cache file (the format's version)."""
-
-MAX_BYTES = 512 * 2**20
-"""The cache directory is trimmed below this size (bytes), least recently used first
-(the loaded gondola with its Jacobian takes 0.5 MB; a parameter sweep writes one file
-per distinct set of parameters)."""
-
 
 def directory() -> Path:
     """The cache directory: ``compiled/`` under :func:`railmbs.cachedir.cache_root`
@@ -143,10 +140,7 @@ def load(k: str) -> dict[str, np.ndarray] | None:
             arrays = {name: archive[name] for name in archive.files}
     except Exception:            # noqa: BLE001 - any unreadable archive is a miss
         return None
-    try:
-        os.utime(path)           # recently used: kept longest when trimming
-    except OSError:
-        pass
+    mark_used(path)              # recently used: kept longest when trimming
     return arrays
 
 
@@ -160,33 +154,7 @@ def store(k: str, arrays: dict[str, np.ndarray]) -> Path | None:
     np.savez(buffer, **arrays)
     body = buffer.getvalue()
     path = path_of(k)
-    try:
-        atomic_write(path, MAGIC + hashlib.sha256(body).digest() + body)
-    except OSError:
-        return None
-    trim()
-    return path
-
-
-def trim(limit: int = MAX_BYTES) -> int:
-    """Delete the least recently used cache files until the directory holds at most
-    ``limit`` bytes; returns the number of files deleted."""
-    try:
-        files = [(p.stat().st_mtime, p.stat().st_size, p) for p in directory().glob("*.bin")]
-    except OSError:
-        return 0
-    total = sum(size for _, size, _ in files)
-    deleted = 0
-    for _, size, p in sorted(files, key=lambda x: x[0]):
-        if total <= limit:
-            break
-        try:
-            p.unlink()
-        except OSError:
-            continue
-        total -= size
-        deleted += 1
-    return deleted
+    return path if write_cached(path, MAGIC + hashlib.sha256(body).digest() + body) else None
 
 
 def clear() -> int:

@@ -8,7 +8,7 @@ A file is named by the SHA-256 of everything the columns depend on: the table's 
 version and the digest of its source files (any change of the code invalidates), and
 numpy's and scipy's versions. It lives in ``columns/`` under
 :func:`railmbs.cachedir.cache_root`, is written atomically, and a damaged file is
-computed again; ``--no-cache`` (``RAILMBS_NO_CACHE``) neither reads nor writes it.
+computed again; the folder is trimmed with the others (:func:`railmbs.cachedir.trim`); ``--no-cache`` (``RAILMBS_NO_CACHE``) neither reads nor writes it.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from railmbs.cachedir import atomic_write, cache_root, enabled
+from railmbs.cachedir import cache_root, enabled, mark_used, write_cached
 from railmbs.model.tables import Column
 from railmbs.version import __version__, installed_version, source_digest
 
@@ -82,10 +82,7 @@ def _write(path, columns: dict[str, Column]) -> None:
                        f"{n}.values": np.asarray(c.values), f"{n}.last": np.array(int(c.last))})
     buf = io.BytesIO()
     np.savez(buf, **arrays)
-    try:
-        atomic_write(path, buf.getvalue())
-    except OSError:
-        pass                    # a read-only cache is not an error
+    write_cached(path, buf.getvalue())      # a read-only cache is not an error
 
 
 def cached_columns(table: Any, side: float, shear_modulus: float, poisson: float,
@@ -116,5 +113,7 @@ def cached_columns(table: Any, side: float, shear_modulus: float, poisson: float
     if found is None:
         found = compute()
         _write(path, found)
+    else:
+        mark_used(path)
     _MEMORY[key] = found
     return dict(found)
