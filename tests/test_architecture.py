@@ -22,6 +22,8 @@ def module_name(path: Path) -> str:
 
 
 MODULES = {module_name(p): p for p in sorted(PACKAGE.rglob("*.py"))}
+SCRIPTS = {f"validation/{p.name}": p for p in sorted((PACKAGE.parent / "validation").glob("*.py"))}
+"""The validation scripts: held to the same line limit (one job a module)."""
 
 
 def imports_of(name: str) -> set[str]:
@@ -120,9 +122,9 @@ class TestImports:
 
 
 class TestModuleSize:
-    @pytest.mark.parametrize("name", sorted(MODULES))
+    @pytest.mark.parametrize("name", sorted(MODULES) + sorted(SCRIPTS))
     def test_valid_module_size(self, name):
-        lines = len(MODULES[name].read_text(encoding="utf-8").splitlines())
+        lines = len({**MODULES, **SCRIPTS}[name].read_text(encoding="utf-8").splitlines())
         if name in LONG_MODULES:
             return
         assert lines <= MAX_LINES, (f"{name} has {lines} lines (> {MAX_LINES}): usually two "

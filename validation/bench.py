@@ -53,17 +53,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import platform
-import resource
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
-from types import SimpleNamespace
 
 os.environ.setdefault("EXUDYN_SUPPRESS_UI_WINDOW_OPEN", "1")
 os.environ.setdefault("MPLBACKEND", "Agg")
@@ -72,230 +67,15 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-VEHICLE = ROOT / "vehicles" / "gondola_loaded.yaml"
-TRACK = ROOT / "vehicles" / "tracks" / "ore_b176_low_1520.yaml"
-WARM_UP_VEHICLE = ROOT / "vehicles" / "wheelset_rig.yaml"
-"""Run over one output interval before the timed run, in the same process."""
-SPEED = 20.0
-"""m/s"""
-CAR_LENGTH = 13.92
-"""Length of the 12-132 gondola over the coupler pulling faces (m) [RTH-12-132]."""
-
-# Draft gear between consecutive cars (all est., the numbers an engineer would
-# start from for an Sh-1-TM / PMK-110 class friction draft gear of a 1520 mm freight car):
-COUPLER_HEIGHT = 1.06
-"""m above rail: automatic coupler axis height 1040-1080 mm (GOST 3475) → Z = −1.06."""
-COUPLER_SLACK = 0.01
-"""m each way: free slack of the SA-3 coupler contour and gear pre-travel, ±10 mm (est.)."""
-COUPLER_STIFFNESS = 2.0e7
-"""N/m beyond the slack: ~1.5 MN closure force over ~70-90 mm travel gives 1.7-2.1e7 (est.)."""
-COUPLER_DAMPING = 5.0e4
-"""N·s/m: a little viscous loss in the gear, ~5 % of critical for two 93.5 t cars (est.)."""
-COUPLER_FRICTION = (0.3, 5.0e4)
-"""(f, N in N): friction wedges of the gear, T = f·N = 15 kN constant (est.; the real gear's
-friction grows with its compression, a constant normal force is the benchmark's simplification)."""
-
-TARGETS = {
-    "exudyn_symbolic_rtf": 3.0,
-    "symbolic_vs_python": 2.5,
-    "implicit_rtf_integration": 100.0,
-    "implicit_worst_vs_fine": 1e-2,
-    "implicit_median_vs_fine": 1e-3,
-    "simulate_end_to_end_s": 1.5,
-    "train_ratio_8_1": 10.0,
-    "train_8_memory_gib": 1.0,
-}
-REFERENCE_DT = 2.5e-5
-"""s: RK4 step of the fine reference of the equations."""
-
-CASES = {
-    "exudyn-symbolic": dict(engine="exudyn", symbolic=True, label="(a) Exudyn, symbolic UFs"),
-    "exudyn-python": dict(engine="exudyn", symbolic=False, label="(b) Exudyn, Python UFs"),
-    "equations-rk4": dict(engine="equations", solver="rk4", symbolic=True,
-                          label="(c) equations, RK4"),
-    "equations-exudyn": dict(engine="equations-exudyn", symbolic=True,
-                             label="(d) equations, Exudyn GA"),
-    "equations-implicit": dict(engine="equations", solver="implicit", symbolic=True,
-                               label="(e) equations, implicit GA"),
-    "equations-implicit-1ms": dict(engine="equations", solver="implicit", symbolic=True,
-                                   dt=1e-3, label="(f) equations, implicit GA 1 ms"),
-    "equations-implicit-stick": dict(engine="equations", solver="implicit", symbolic=True,
-                                     vehicle="gondola_loaded_stick.yaml",
-                                     label="(g) equations, implicit GA, stick gondola"),
-}
-
-
-# ----------------------------------------------------------------------------- models
-
-def build_train(n_cars: int):
-    """A train of ``n_cars`` loaded gondolas coupled by draft gears.
-
-    Car k (k = 0 the rear) is the vehicle file with every body and link
-    renamed ``c{k}_<name>`` and shifted by k·13.92 m in +X (so every car stays
-    on the track, which starts 20 m behind s = 0). Between car k and car k+1,
-    at the coupler point X = k·13.92 + 6.96 m, Z = −1.06 m:
-
-    * ``c{k}_coupler_x``: bilinear x link, k2 = 0 within ±0.01 m slack,
-      k1 = k3 = 2e7 N/m beyond it, damping 5e4 N·s/m;
-    * ``c{k}_coupler_friction``: dry friction x link, f = 0.3, N = 50 kN constant.
-
-    All draft-gear numbers are estimates; see the module constants.
-    """
-    import railmbs
-    from railmbs import Assembly, BilinearLaw, DryFrictionLaw, Link, Model
-
-    car = railmbs.load(VEHICLE)
-    if n_cars == 1:
-        return car
-    template = Assembly("car")
-    for body in car.bodies:
-        template.add_body(body.moved((0.0, 0.0, 0.0), "{name}_" + body.name))
-
-    def rename(n: str) -> str:
-        return n if n == railmbs.GROUND else "{name}_" + n
-
-    for link in car.links:
-        law = link.law
-        if isinstance(law, DryFrictionLaw) and law.normal_link is not None:
-            import dataclasses
-            law = dataclasses.replace(law, normal_link=rename(law.normal_link))
-        elif isinstance(law, railmbs.CarterCreepLaw):
-            import dataclasses
-            law = dataclasses.replace(law, load_link=rename(law.load_link))
-        template.add_link(link.renamed(rename(link.name), rename(link.lower),
-                                       rename(link.upper), (0.0, 0.0, 0.0), law))
-    train = Model(f"train_{n_cars}x_{car.name}", car.gravity, source=f"{car.source} ×{n_cars}")
-    for k in range(n_cars):
-        train.place(template, f"c{k}", (k * CAR_LENGTH, 0.0, 0.0))
-    gear = BilinearLaw(-COUPLER_SLACK, COUPLER_SLACK, COUPLER_STIFFNESS, 0.0,
-                       COUPLER_STIFFNESS, COUPLER_DAMPING, s_l=0.0)
-    friction = DryFrictionLaw(COUPLER_FRICTION[0], normal_force=COUPLER_FRICTION[1])
-    src = "est.: draft gear of validation/bench.py (see its constants)"
-    for k in range(n_cars - 1):
-        point = (k * CAR_LENGTH + 0.5 * CAR_LENGTH, 0.0, -COUPLER_HEIGHT)
-        lower, upper = f"c{k}_car_body", f"c{k + 1}_car_body"
-        train.add_link(Link(f"c{k}_coupler_x", lower, upper, "x", gear, point, source=src))
-        train.add_link(Link(f"c{k}_coupler_friction", lower, upper, "x", friction, point,
-                            source=src))
-    train.validate()
-    return train
-
-
-# ----------------------------------------------------------------------------- worker
-
-def _rss_mib() -> float:
-    """Peak resident memory of this process so far (MiB; Linux ru_maxrss is KiB)."""
-    kib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    return kib / 1024.0 if sys.platform != "darwin" else kib / 2 ** 20
-
-
-def worker(spec: dict) -> dict:
-    """Run one case in this (fresh) process; return its figures."""
-    import numpy as np
-
-    import railmbs
-    from railmbs import RunSettings, load_track, simulate
-
-    rss_imports = _rss_mib()
-    model = (build_train(spec["cars"]) if spec.get("cars") else
-             railmbs.load(ROOT / "vehicles" / spec["vehicle"]) if spec.get("vehicle") else
-             railmbs.load(VEHICLE))
-    track = load_track(TRACK)
-    settings = RunSettings(spec["duration"], spec["dt"], spec["output_interval"], SPEED,
-                           spec["engine"], solver=spec.get("solver", "default"),
-                           symbolic=spec["symbolic"])
-    captured = {}
-    if spec.get("profile") and spec["engine"] == "exudyn":
-        from railmbs.engines.exudyn import solve as exudyn_solve
-
-        class Capturing(exudyn_solve.ExudynModel):
-            def __init__(self, *a, **k):
-                super().__init__(*a, **k)
-                captured["xm"] = self
-
-        exudyn_solve.ExudynModel = Capturing
-    out: dict = {"case": spec["case"], "bodies": len(model.bodies), "links": len(model.links),
-                 "dof": len(model.dof_names())}
-    if spec.get("warm_up"):
-        # one output interval of another vehicle first: what a process pays once
-        # (imports, LLVM's and Exudyn's set-up), reported apart; the timed run still
-        # builds and compiles its own model
-        from dataclasses import replace
-        t0 = time.perf_counter()
-        simulate(railmbs.load(WARM_UP_VEHICLE),
-                 replace(settings, duration=spec["output_interval"]), track)
-        out["first_run_s"] = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    res = simulate(model, settings, track)
-    wall = time.perf_counter() - t0
-    if spec.get("setup"):
-        # the same run over one output interval: model build + statics, no integration to speak of
-        from dataclasses import replace
-        t0 = time.perf_counter()
-        simulate(model, replace(settings, duration=spec["output_interval"]), track)
-        out["setup_s"] = time.perf_counter() - t0
-    q = np.asarray(res.coordinates)
-    out["max_dynamic_m_rad"] = float(np.max(np.abs(q - q[0]))) if np.all(np.isfinite(q)) \
-        else float("inf")
-    steps = int(round(spec["duration"] / spec["dt"]))
-    out.update(wall_s=wall, steps=steps, rss_imports_mib=rss_imports, rss_peak_mib=_rss_mib(),
-               connectors=(res.metadata.get("exudyn") or {}).get("connectors"),
-               implicit=res.metadata.get("implicit"))
-    if "xm" in captured:
-        solver = captured["xm"].mbs.sys.get("dynamicSolver")
-        if solver is not None:
-            it = solver.it
-            out["newton"] = {"steps": steps, "newton_iterations": it.newtonStepsCount,
-                             "jacobians": it.newtonJacobiCount,
-                             "per_step": it.newtonStepsCount / max(steps, 1)}
-    if spec.get("save"):
-        np.savez(spec["save"], time=res.time, coordinates=res.coordinates,
-                 bodies=np.array(res.bodies))
-    return out
-
+# the parts, each a module of one job; their names stay importable from here (bench.X)
+from bench_cases import (CAR_LENGTH, CASES, COUPLER_DAMPING, COUPLER_FRICTION,  # noqa: E402,F401
+                         COUPLER_HEIGHT, COUPLER_SLACK, COUPLER_STIFFNESS, REFERENCE_DT, SPEED,
+                         TARGETS, TRACK, VEHICLE, WARM_UP_VEHICLE, build_train)
+from bench_command import simulate_command  # noqa: E402
+from bench_table import _fmt, print_tables  # noqa: E402,F401
+from bench_worker import agreement, load_saved, rk4_limit, run_worker, worker  # noqa: E402,F401
 
 from railmbs.engines.integrate import STEP_MARGIN  # noqa: E402
-
-
-def rk4_limit(output_interval: float):
-    """RK4 stability limit of the loaded gondola's equations at statics."""
-    import railmbs
-    from railmbs import load_track
-    from railmbs.engines.equations import Equations
-    from railmbs.engines.integrate import rk4_step_limit, static_equilibrium
-    eq = Equations(railmbs.load(VEHICLE), SPEED, load_track(TRACK))
-    return rk4_step_limit(eq, static_equilibrium(eq).q, output_interval)
-
-
-def run_worker(spec: dict) -> dict:
-    """Run a case in a fresh Python process."""
-    cmd = [sys.executable, str(Path(__file__).resolve()), "--worker", json.dumps(spec)]
-    # every case compiles its model (the compiled-code cache off: its compilation is timed)
-    p = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT,
-                       env=dict(os.environ, RAILMBS_NO_CACHE="1"))
-    if p.returncode != 0:
-        return {"case": spec["case"], "error": (p.stderr.strip().splitlines() or ["?"])[-1]}
-    return json.loads(p.stdout.strip().splitlines()[-1])
-
-
-def load_saved(path: str):
-    import numpy as np
-    d = np.load(path)
-    return SimpleNamespace(time=d["time"], coordinates=d["coordinates"],
-                           bodies=[str(b) for b in d["bodies"]])
-
-
-def agreement(ref_path: str, other_path: str) -> dict:
-    """Worst and median relative RMS of the dynamic part, every free coordinate."""
-    import railmbs
-    from railmbs.analysis.crosscheck import compare
-    model = railmbs.load(VEHICLE)
-    free = {b.name: b.free for b in model.bodies}
-    rows = compare(load_saved(ref_path), load_saved(other_path), free=free)
-    worst = max(rows, key=lambda r: r.relative)
-    return {"worst_relative_rms": worst.relative, "worst_at": f"{worst.body}.{worst.coordinate}",
-            "median_relative_rms": statistics.median(r.relative for r in rows),
-            "coordinates": len(rows)}
 
 
 # ----------------------------------------------------------------------------- main
@@ -309,9 +89,6 @@ def stick_cost(cases: dict) -> float | None:
     per_step = [x["integration_s"] / x["implicit"]["steps"] for x in (a, b)]
     return per_step[0] / per_step[1]
 
-
-def _fmt(v, spec=".3g"):
-    return "—" if v is None or (isinstance(v, float) and not math.isfinite(v)) else format(v, spec)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -451,73 +228,7 @@ def main(argv: list[str] | None = None) -> int:
                 except Exception as exc:  # noqa: BLE001 - reported, not hidden
                     entry["agreement_fine"] = {"error": str(exc)}
 
-    # `railmbs simulate` end to end, as a command
-    with tempfile.TemporaryDirectory(prefix="railmbs_bench_cli_") as d:
-        cmd = [sys.executable, "-m", "railmbs.cli", "simulate", str(VEHICLE.relative_to(ROOT)),
-               "--track", str(TRACK.relative_to(ROOT)), "--speed", f"{SPEED:g}", "--duration",
-               f"{duration:g}", "--out", os.path.join(d, "run")]
-        # Python's default: modules compiled to bytecode once and cached (__pycache__); a
-        # first, untimed invocation writes the cache. PYTHONDONTWRITEBYTECODE (set in some
-        # sandboxes) would compile every module from source at every start; that case is
-        # timed too, apart.
-        # The compiled-code cache (railmbs.engines.cache) in a directory of its own, empty:
-        # the first invocation compiles and writes it (timed apart, "first_wall_s"), the
-        # repeats load the machine code from it.
-        env = {k: v for k, v in os.environ.items()
-               if k not in ("PYTHONDONTWRITEBYTECODE", "RAILMBS_NO_CACHE")}
-        env["PYTHONPATH"] = str(ROOT)
-        env["RAILMBS_CACHE_DIR"] = os.path.join(d, "cache")
-        walls, cpus, p, first_s = [], [], None, None
-        implicit_walls, implicit_cpus = [], []
-        for i in range(repeats + 1):
-            for solver in ("default", "implicit"):      # --solver implicit too (issue 20)
-                out_dir = os.path.join(d, f"run{i}{solver}")
-                extra = [] if solver == "default" else ["--solver", "implicit"]
-                r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-                t0 = time.perf_counter()
-                p = subprocess.run(cmd[:-1] + [out_dir] + extra, capture_output=True, text=True,
-                                   cwd=ROOT, env=env)
-                wall = time.perf_counter() - t0
-                r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-                cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
-                if i == 0 and solver == "default":
-                    first_s = wall
-                elif i > 0:
-                    (walls if solver == "default" else implicit_walls).append(wall)
-                    (cpus if solver == "default" else implicit_cpus).append(cpu)
-                if p.returncode != 0:
-                    break
-            if p.returncode != 0:
-                break
-        # without Python's bytecode cache (as in this sandbox), the compiled code cached
-        no_bytecode = {}
-        for solver in ("default", "implicit"):
-            extra = [] if solver == "default" else ["--solver", "implicit"]
-            r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-            t0 = time.perf_counter()
-            q = subprocess.run(cmd[:-1] + [os.path.join(d, f"nobytecode{solver}")] + extra,
-                               capture_output=True, text=True, cwd=ROOT,
-                               env=dict(env, PYTHONDONTWRITEBYTECODE="1"))
-            r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-            if q.returncode == 0:
-                no_bytecode[solver] = {"wall_s": time.perf_counter() - t0, "cpu_s": (
-                    r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)}
-        t0 = time.perf_counter()
-        no_cache = subprocess.run(cmd[:-1] + [os.path.join(d, "nocache")], capture_output=True,
-                                  text=True, cwd=ROOT, env=dict(env, PYTHONDONTWRITEBYTECODE="1",
-                                                                RAILMBS_NO_CACHE="1"))
-        no_cache_s = time.perf_counter() - t0 if no_cache.returncode == 0 else None
-        report["simulate_command"] = {
-            "command": " ".join(["railmbs"] + cmd[3:-1] + ["DIR"]),
-            **({"error": (p.stderr.strip().splitlines() or ["?"])[-1]} if p.returncode else
-               {"wall_s": statistics.median(walls), "wall_all_s": walls,
-                "cpu_s": statistics.median(cpus), "cpu_all_s": cpus,
-                "implicit_wall_s": statistics.median(implicit_walls),
-                "implicit_cpu_s": statistics.median(implicit_cpus),
-                "first_wall_s": first_s, "load_average": list(os.getloadavg()),
-                "wall_without_bytecode_or_code_cache_s": no_cache_s,
-                "without_bytecode": no_bytecode,
-                "files": sorted(os.listdir(out_dir))})}
+    report["simulate_command"] = simulate_command(duration, repeats)
     sc = report["simulate_command"]
     print(f"  {sc['command']}: " + (f"{sc['wall_s']:.2f} s end to end with the compiled code "
                                     f"cached, {sc['cpu_s']:.2f} s CPU; --solver implicit "
@@ -554,7 +265,7 @@ def main(argv: list[str] | None = None) -> int:
                                     "damping_N_s_m": COUPLER_DAMPING,
                                     "friction_coefficient": COUPLER_FRICTION[0],
                                     "normal_force_N": COUPLER_FRICTION[1],
-                                    "source": "estimates, see validation/bench.py"},
+                                    "source": "estimates, see validation/bench_cases.py"},
                      "engines": {}}
     for name, engine, solver, dt in engines:
         rows = []
@@ -662,99 +373,7 @@ def main(argv: list[str] | None = None) -> int:
                       f"{imp['bandwidth_lower_upper']})")
     report["limits"] = limits
 
-    # table
-    print()
-    print(f"machine: {report['machine']}")
-    print(f"steps: Exudyn generalized-alpha dt = {args.dt:g} s (cases a, b, d); RK4 dt = "
-          f"{rk4_dt:g} s (case c); wall = simulate() incl. statics, median of the repeats, "
-          "each in a fresh process after a first run of another vehicle over one output "
-          "interval (its time: 'first run in a process', the one-off loading of compiled "
-          "code; the timed run compiles its own model); "
-          "memory = peak RSS of that process")
-    print()
-    hdr = ("| case | dt (s) | runs | wall (s) | first run in a process (s) | setup (s) | "
-           "real-time × | real-time × w/o setup | steps/s | peak RSS (MiB) | "
-           "worst rel. RMS vs (a) | median rel. RMS | worst / median vs fine RK4 | "
-           "Newton it. / Jacobians per step |")
-    print(hdr)
-    print("|" + "---|" * 14)
-    for name, e in c.items():
-        ag = e.get("agreement", {})
-        runs = f"{e['repeats']}" + ("" if e["repeats"] >= e["repeats_requested"] else
-                                    f" (of {e['repeats_requested']}, slow)")
-        if "wall_s" not in e:
-            print(f"| {e['label']} | {e['dt_s']:g} | 0 | FAILED: {e['errors']} | | | | | | | | | | |")
-            continue
-        af = e.get("agreement_fine", {})
-        vs_fine = (f"{_fmt(af.get('worst_relative_rms'), '.2e')} ({af.get('worst_at', '')}) / "
-                   f"{_fmt(af.get('median_relative_rms'), '.2e')}" if af else "—")
-        newton = (f"{e['newton_per_step']:.2f} / {e['jacobians_per_step']:.4f}"
-                  if "newton_per_step" in e else "—")
-        worst = ("reference" if name == "exudyn-symbolic" else
-                 f"{_fmt(ag.get('worst_relative_rms'), '.2e')} ({ag.get('worst_at', '')})")
-        med = "—" if name == "exudyn-symbolic" else _fmt(ag.get("median_relative_rms"), ".2e")
-        print(f"| {e['label']} | {e['dt_s']:g} | {runs} | {e['wall_s']:.2f} | "
-              f"{_fmt(e.get('first_run_s'), '.2f')} | {_fmt(e.get('setup_s'), '.2f')} | {e['real_time_factor']:.2f} | "
-              f"{_fmt(e.get('real_time_factor_integration'), '.2f')} | {e['steps_per_s']:.0f} | {e['peak_rss_mib']:.0f} | "
-              f"{worst} | {med} | {vs_fine} | {newton} |")
-    for name, e in c.items():
-        if "compile_s" in e:
-            print(f"{e['label']}: compilation {e['compile_s']:.2f} s, steps alone "
-                  f"{e['integration_s']:.3f} s ({e['real_time_factor_integration']:.0f}× real "
-                  f"time)")
-    ref_e = report["reference"]
-    print(f"fine reference: equations RK4 at {REFERENCE_DT:g} s, "
-          + (f"{ref_e['wall_s']:.2f} s" if "wall_s" in ref_e else f"FAILED {ref_e['error']}"))
-    sc = report["simulate_command"]
-    print(f"end to end: {sc['command']}: " + (
-        f"{sc['wall_s']:.2f} s (median of {len(sc['wall_all_s'])}, Python's bytecode cache "
-        f"warm, the compiled code cached; the first invocation, compiling, "
-        f"{_fmt(sc.get('first_wall_s'), '.2f')} s; "
-        f"{_fmt(sc.get('wall_without_bytecode_or_code_cache_s'), '.2f')} s with "
-        f"PYTHONDONTWRITEBYTECODE=1 and --no-cache; load {sc.get('load_average')}; "
-        f"CPU {_fmt(sc.get('cpu_s'), '.2f')} s; --solver implicit "
-        f"{_fmt(sc.get('implicit_wall_s'), '.2f')} s, CPU {_fmt(sc.get('implicit_cpu_s'), '.2f')} "
-        f"s; without the bytecode cache, the compiled code cached: " + ", ".join(
-            f"{k} {v['wall_s']:.2f} s (CPU {v['cpu_s']:.2f} s)"
-            for k, v in sc.get("without_bytecode", {}).items()) + "), wrote "
-        f"{', '.join(sc['files'])}" if "wall_s" in sc
-        else f"FAILED {sc['error']}"))
-    print()
-    if "error" in dt_check:
-        print(f"dt check: FAILED {dt_check['error']}")
-    else:
-        print(f"dt check (Exudyn symbolic GA, {dt_check_duration} s): dt = {args.dt:g} s against "
-              f"dt = {fine:g} s: worst rel. RMS {dt_check['worst_relative_rms']:.2e} "
-              f"({dt_check['worst_at']}), median {dt_check['median_relative_rms']:.2e}")
-    print()
-    print(f"scaling: train of N cars, {scaling_duration} s simulated (draft gear: bilinear x "
-          f"±{COUPLER_SLACK} m slack, {COUPLER_STIFFNESS:.1e} N/m, + dry friction "
-          f"{COUPLER_FRICTION[0]}×{COUPLER_FRICTION[1]:.0f} N; estimates)")
-    print("| engine | cars | DOF | links | wall (s) | wall per simulated s | peak RSS (MiB) | "
-          "steps alone (s) | compilation (s) | Newton it./step | bandwidth |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
-    for name, ent in scaling["engines"].items():
-        for r in ent["rows"]:
-            if "wall_s" in r:
-                print(f"| {name} | {r['cars']} | {r['dof']} | {r['links']} | {r['wall_s']:.2f} | "
-                      f"{r['wall_per_sim_s']:.2f} | {r['peak_rss_mib']:.0f} | "
-                      f"{_fmt(r.get('integration_s'), '.3f')} | {_fmt(r.get('compile_s'), '.2f')} | "
-                      f"{_fmt(r.get('newton_per_step'), '.2f')} | {r.get('bandwidth', '—')} |")
-            else:
-                print(f"| {name} | {r['cars']} | | | FAILED: {r['error']} | | | | | | |")
-        if "ratio" in ent:
-            extra = (f"; steps alone {ent['ratio_integration']:.2f}"
-                     if "ratio_integration" in ent else "")
-            print(f"| {name} | t({ent['ratio_cars']})/t(1) = {ent['ratio']:.2f}{extra} "
-                  f"| | | | | | | | | |")
-    print()
-    print("| target | measured | goal | met |")
-    print("|---|---|---|---|")
-    for t in report["target_results"]:
-        met = "n/a" if t["met"] is None else ("met" if t["met"] else "NOT met")
-        print(f"| {t['target']} | {_fmt(t['value'])} | {t['goal']} | {met} |")
-    for line in limits:
-        print(f"limit: {line}")
+    print_tables(report)
     report["machine"]["load_average_at_end"] = list(os.getloadavg())
     print(f"load average (1, 5, 15 min): at start {report['machine']['load_average_at_start']}, "
           f"at end {report['machine']['load_average_at_end']}")
