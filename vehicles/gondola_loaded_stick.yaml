@@ -17,8 +17,10 @@
 # yet) and the exudyn engine by RK44 (its generalized-alpha is refused for them).
 #
 # Cross-check (railmbs validate, ORE B176 low, 20 m/s, dt 1e-4 s, from statics): PASSED
-# over 0.5 s (worst ws1.x relative RMS 1.72e-2; b1_bolster.x, ws1.x and ws3.x beyond the
-# 1e-2 tolerance fall as amplitude^2.0 at a quarter of the irregularity: second order);
+# over 2 s (worst ws1.x relative RMS 3.36e-2; b1_bolster.x and ws1-3.x beyond the 1e-2
+# tolerance fall as amplitude^1.99-2.02 at a quarter of the irregularity: second order;
+# b1_bolster yaw 5.7e-4 of its 1.04e-3 rad RMS) and over 0.5 s (worst 1.72e-2); over
+# 10 s not run yet (the 2 s took 2137 s of wall time in Exudyn at load 17);
 # at rest on perfect track Exudyn's bolster yaw drifts 2.0e-12 rad in 0.03 s. It failed
 # before (bolster yaw +10.5 mrad against -0.97 mrad at 0.15 s; the drift 6.4e-8 rad) for
 # a cause outside the stick elements: Exudyn's RK44 moved the locked coordinates inside
