@@ -486,8 +486,8 @@ class CompiledEquations:
         return self._work[: self.eq.n_dof + self.eq.n_states]     # gen, then z'
 
     def jacobian(self, t: float, q: np.ndarray, qd: np.ndarray, friction: bool = True,
-                 creep: bool = True, z: np.ndarray | None = None, states: bool = False
-                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                 creep: bool = True, z: np.ndarray | None = None, states: bool = False,
+                 input_scale: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The generalized forces and their exact partial derivatives at one state (at the
         speed V(t) of the equations' speed profile, if they have one, as
         :meth:`generalized_forces`).
@@ -503,6 +503,8 @@ class CompiledEquations:
         states : bool
             Return the system with the internal states: F = [gen, z'] (N = n_dof +
             n_states rows), ∂F/∂q (N × n_dof) and ∂F/∂w (N × N), w = [q', z].
+        input_scale : float, -
+            Factor on the track irregularities' inputs, as :meth:`generalized_forces`.
 
         Returns
         -------
@@ -515,7 +517,7 @@ class CompiledEquations:
             raise ValueError("these compiled equations were made without their Jacobian "
                              "(CompiledEquations(eq, jacobian=True))")
         n, nz = self.eq.n_dof, self.eq.n_states
-        self._load(t, q, qd, z=z)     # the jacobian function computes gen itself
+        self._load(t, q, qd, input_scale, z)     # the jacobian function computes gen itself
         scratch = np.empty(self.pattern.n_scratch)
         entries = np.empty(len(self.pattern.rows))
         s, sd, u, ud, gen, delta, rate, force = self._addresses

@@ -171,24 +171,53 @@ def _at_rest(eq: Equations, compiled: bool, t: float, q: np.ndarray, friction: b
     it was loaded from the unloaded state while stuck, its stick spring k_s carries
     the load); one whose stuck force would pass the limit slips to it (with stick
     damping c_s > 0; without, its force is held at the limit and z stays 0); a
-    Maxwell damper relaxes (z = Δ, no static force)."""
+    Maxwell damper relaxes (z = Δ, no static force).
+
+    The steps use one Jacobian ∂z'/∂z, taken at z = 0 (a chord Newton): exact, from
+    the dual numbers, with ``compiled``, else forward differences. At the unloaded
+    state an element is either stuck or well past its limit, so the Jacobian there is
+    one-sided and right; the first step puts a slipping element on its limit (exactly
+    for stick–slip and for the friction circle, whose rate is linear in e along e, and
+    for a Maxwell element). A Jacobian taken again at that point would straddle the
+    limit's knee: a difference step of h = 1e-7 m moves the wedges' stuck force
+    k_s·h = 3.9 N across it, a dual number takes either side by rounding; the next step
+    then ended inside the limit by up to k_s·h, and the relaxed forces were noisy by
+    up to 15 N (second differences of the loaded stick gondola's residual over 1e-7 m
+    steps), which stalled the static Newton at 1-5 N for 73 iterations (issue 24)."""
     nz = eq.n_states
     z = np.zeros(nz)
     gen, rate = _with_rates(eq, compiled, t, q, z, friction, creep, input_scale)
+    jac = None
     for _ in range(30):
         if np.max(np.abs(rate)) < STATE_TOLERANCE:
             break
-        jac = np.zeros((nz, nz))
-        for j in range(nz):
-            h = 1e-7 * max(1.0, abs(z[j]))
-            dz = np.zeros(nz)
-            dz[j] = h
-            jac[:, j] = (_with_rates(eq, compiled, t, q, z + dz, friction, creep,
-                                     input_scale)[1] - rate) / h
+        if jac is None:
+            jac = _rate_jacobian(eq, compiled, t, q, z, rate, friction, creep, input_scale)
         step, *_ = np.linalg.lstsq(jac, -rate, rcond=1e-12)
         z = z + step
         gen, rate = _with_rates(eq, compiled, t, q, z, friction, creep, input_scale)
     return gen, z
+
+
+def _rate_jacobian(eq: Equations, compiled: bool, t: float, q: np.ndarray, z: np.ndarray,
+                   rate: np.ndarray, friction: bool, creep: bool, input_scale: float
+                   ) -> np.ndarray:
+    """∂z'/∂z (1/s) at rest (q' = 0) at (q, z): from the compiled dual-number Jacobian,
+    or by forward differences of the rates ``rate`` (1/s·units of z) at z."""
+    n, nz = eq.n_dof, eq.n_states
+    if compiled:
+        from railmbs.engines.compiled import compiled as compile_equations
+        _, _, dw = compile_equations(eq, jacobian=True).jacobian(
+            t, q, np.zeros(n), friction, creep, z, states=True, input_scale=input_scale)
+        return dw[n:, n:]
+    jac = np.zeros((nz, nz))
+    for j in range(nz):
+        h = 1e-7 * max(1.0, abs(z[j]))
+        dz = np.zeros(nz)
+        dz[j] = h
+        jac[:, j] = (_with_rates(eq, compiled, t, q, z + dz, friction, creep,
+                                 input_scale)[1] - rate) / h
+    return jac
 
 
 def static_states(eq: Equations, q: np.ndarray, t: float = 0.0, compiled: bool = True,
