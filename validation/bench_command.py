@@ -5,14 +5,12 @@ the bytecode cache, and with neither cache; the default solver and ``--solver im
 from __future__ import annotations
 
 import os
-import resource
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
 
 from bench_cases import ROOT, SPEED, TRACK, VEHICLE
+from bench_measure import timed_run
 
 
 def simulate_command(duration: float, repeats: int) -> dict:
@@ -46,13 +44,7 @@ def simulate_command(duration: float, repeats: int) -> dict:
             for solver in ("default", "implicit"):      # --solver implicit too (issue 20)
                 out_dir = os.path.join(d, f"run{i}{solver}")
                 extra = [] if solver == "default" else ["--solver", "implicit"]
-                r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-                t0 = time.perf_counter()
-                p = subprocess.run(cmd[:-1] + [out_dir] + extra, capture_output=True, text=True,
-                                   cwd=ROOT, env=env)
-                wall = time.perf_counter() - t0
-                r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-                cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+                p, wall, cpu = timed_run(cmd[:-1] + [out_dir] + extra, env)
                 if i == 0 and solver == "default":
                     first_s = wall
                 elif i > 0:
@@ -66,20 +58,13 @@ def simulate_command(duration: float, repeats: int) -> dict:
         no_bytecode = {}
         for solver in ("default", "implicit"):
             extra = [] if solver == "default" else ["--solver", "implicit"]
-            r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-            t0 = time.perf_counter()
-            q = subprocess.run(cmd[:-1] + [os.path.join(d, f"nobytecode{solver}")] + extra,
-                               capture_output=True, text=True, cwd=ROOT,
-                               env=dict(env, PYTHONDONTWRITEBYTECODE="1"))
-            r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            q, wall, cpu = timed_run(cmd[:-1] + [os.path.join(d, f"nobytecode{solver}")] + extra,
+                                     dict(env, PYTHONDONTWRITEBYTECODE="1"))
             if q.returncode == 0:
-                no_bytecode[solver] = {"wall_s": time.perf_counter() - t0, "cpu_s": (
-                    r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)}
-        t0 = time.perf_counter()
-        no_cache = subprocess.run(cmd[:-1] + [os.path.join(d, "nocache")], capture_output=True,
-                                  text=True, cwd=ROOT, env=dict(env, PYTHONDONTWRITEBYTECODE="1",
-                                                                RAILMBS_NO_CACHE="1"))
-        no_cache_s = time.perf_counter() - t0 if no_cache.returncode == 0 else None
+                no_bytecode[solver] = {"wall_s": wall, "cpu_s": cpu}
+        no_cache, wall, _ = timed_run(cmd[:-1] + [os.path.join(d, "nocache")],
+                                      dict(env, PYTHONDONTWRITEBYTECODE="1", RAILMBS_NO_CACHE="1"))
+        no_cache_s = wall if no_cache.returncode == 0 else None
         return {
             "command": " ".join(["railmbs"] + cmd[3:-1] + ["DIR"]),
             **({"error": (p.stderr.strip().splitlines() or ["?"])[-1]} if p.returncode else

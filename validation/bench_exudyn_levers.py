@@ -24,7 +24,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import resource
 import statistics
 import subprocess
 import sys
@@ -37,6 +36,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "validation"))
 
 import bench  # noqa: E402
+from bench_measure import capture_exudyn_models, timed_run  # noqa: E402
 
 VARIANTS: dict[str, dict[str, object]] = {
     "baseline": {"locks.GROUPED_LOCKS": False},
@@ -75,13 +75,7 @@ def worker(spec: dict) -> dict:
             continue
         module, name = key.rsplit(".", 1)
         setattr(importlib.import_module(f"railmbs.engines.exudyn.{module}"), name, value)
-    captured: dict = {}
-
-    class Capturing(solve.ExudynModel):
-        def __init__(self, *a, **k):
-            super().__init__(*a, **k)
-            captured["xm"] = self
-
+    captured, capturing = capture_exudyn_models()
     if spec["set"].get("diagnostic") == "no_link_sensors":
         from railmbs.engines.exudyn import translate
 
@@ -93,9 +87,8 @@ def worker(spec: dict) -> dict:
             shape = (len(times), self.eq.n_channels)
             return np.zeros(shape), np.zeros(shape)
 
-        Capturing._build_sensors = node_sensors_only
-        Capturing.link_channels = zero_channels
-    solve.ExudynModel = Capturing
+        capturing._build_sensors = node_sensors_only
+        capturing.link_channels = zero_channels
     plain = solve._settings
 
     def timed(*a):
@@ -119,17 +112,12 @@ def worker(spec: dict) -> dict:
 
 
 def _run(spec: dict) -> dict:
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     load = os.getloadavg()[0]
-    t0 = time.perf_counter()
-    p = subprocess.run(["nice", sys.executable, str(Path(__file__).resolve()), "--worker",
-                        json.dumps(spec)], capture_output=True, text=True, cwd=ROOT)
-    wall = time.perf_counter() - t0
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    p, wall, cpu = timed_run(["nice", sys.executable, str(Path(__file__).resolve()),
+                              "--worker", json.dumps(spec)])
     if p.returncode != 0:
         return {"error": (p.stderr.strip().splitlines() or ["?"])[-1]}
     out = json.loads(p.stdout.strip().splitlines()[-1])
-    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     return {**out, "process_cpu_s": cpu, "process_wall_s": wall, "load_average": load}
 
 
@@ -197,13 +185,8 @@ def simulate_command(duration: float, repeats: int) -> dict:
                    str(bench.TRACK.relative_to(ROOT)), "--speed", f"{bench.SPEED:g}",
                    "--duration", f"{duration:g}", "--engine", "exudyn",
                    "--out", os.path.join(tmp, f"run{r}")]
-            before = resource.getrusage(resource.RUSAGE_CHILDREN)
             load = os.getloadavg()[0]
-            t0 = time.perf_counter()
-            p = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
-            wall = time.perf_counter() - t0
-            after = resource.getrusage(resource.RUSAGE_CHILDREN)
-            cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+            p, wall, cpu = timed_run(cmd)
             rows.append({"cpu_s": cpu, "wall_s": wall, "load_average": load,
                          "real_time_factor_cpu": duration / cpu, "returncode": p.returncode})
             print(f"  railmbs simulate {duration:g} s: CPU {cpu:.2f} s, wall {wall:.1f} s, "
@@ -219,15 +202,10 @@ PROFILE_WORKER = """
 import json, sys, time
 sys.path.insert(0, {root!r}); sys.path.insert(0, {validation!r})
 import exudyn as exu
-import bench, railmbs
+import bench, bench_measure, railmbs
 from railmbs import RunSettings, load_track, simulate
 from railmbs.engines.exudyn import solve as S
-cap = {{}}
-class Capturing(S.ExudynModel):
-    def __init__(self, *a, **k):
-        super().__init__(*a, **k)
-        cap["xm"] = self
-S.ExudynModel = Capturing
+cap, _ = bench_measure.capture_exudyn_models()
 model, track = railmbs.load({vehicle!r}), load_track(bench.TRACK)
 spent = {{}}
 plain = S._solve

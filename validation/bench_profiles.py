@@ -47,6 +47,8 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
+from bench_measure import timed_run  # noqa: E402
+
 VEHICLE = ROOT / "vehicles" / "gondola_loaded_profiles.yaml"
 MODELS = {"gondola_profiles": VEHICLE,
           "gondola_paper": ROOT / "vehicles" / "gondola_loaded.yaml",
@@ -160,15 +162,6 @@ def run_worker(spec: dict) -> dict:
     return json.loads(p.stdout.strip().splitlines()[-1])
 
 
-def _timed(cmd: list[str], env: dict) -> tuple[subprocess.CompletedProcess, float, float]:
-    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    t0 = time.perf_counter()
-    p = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, env=env)
-    wall = time.perf_counter() - t0
-    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return p, wall, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
-
-
 def simulate_command(duration: float, repeats: int, solver: str | None) -> dict:
     """``railmbs simulate`` of the case end to end: a first invocation (compiling, and
     writing Python's bytecode cache), then ``repeats`` timed ones."""
@@ -183,7 +176,7 @@ def simulate_command(duration: float, repeats: int, solver: str | None) -> dict:
         env["PYTHONPYCACHEPREFIX"] = os.path.join(d, "pycache")
         walls, cpus, first, failed = [], [], None, None
         for i in range(repeats + 1):
-            p, wall, cpu = _timed(cmd + ["--out", os.path.join(d, f"run{i}")], env)
+            p, wall, cpu = timed_run(cmd + ["--out", os.path.join(d, f"run{i}")], env)
             if p.returncode == 3:          # failed part-way, its history kept: timed all the same
                 failed = (p.stderr.strip().splitlines() or ["?"])[-1]
             elif p.returncode != 0:

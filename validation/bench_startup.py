@@ -30,14 +30,14 @@ import argparse
 import ast
 import json
 import os
-import resource
 import shutil
 import statistics
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
+
+from bench_measure import timed_run
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = ["vehicles/gondola_loaded.yaml", "--track", "vehicles/tracks/ore_b176_low_1520.yaml",
@@ -122,14 +122,10 @@ def _source_copy(d: str) -> Path:
 
 def _run(cmd: list[str], env: dict, cwd: Path = ROOT
          ) -> tuple[subprocess.CompletedProcess, float, float]:
-    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    t0 = time.perf_counter()
-    p = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, env=env)
-    wall = time.perf_counter() - t0
-    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    p, wall, cpu = timed_run(cmd, env, cwd)
     if p.returncode != 0:
         raise SystemExit(f"{' '.join(cmd)} failed: {p.stderr.strip()[-400:]}")
-    return p, wall, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+    return p, wall, cpu
 
 
 def measure(solver: str, bytecode: bool, repeats: int, d: str, duration: float = 10.0) -> dict:

@@ -44,15 +44,9 @@ import bench  # noqa: E402
 WORKER = """
 import json, os, sys, time
 sys.path.insert(0, {root!r}); sys.path.insert(0, {validation!r})
-import bench, railmbs
+import bench, bench_measure, railmbs
 from railmbs import RunSettings, load_track, simulate
-from railmbs.engines.exudyn import solve as S
-cap = {{}}
-class Capturing(S.ExudynModel):
-    def __init__(self, *a, **k):
-        super().__init__(*a, **k)
-        cap["xm"] = self
-S.ExudynModel = Capturing
+cap, _ = bench_measure.capture_exudyn_models()
 track = load_track(bench.TRACK)
 simulate(railmbs.load(bench.WARM_UP_VEHICLE), RunSettings(1e-3, 1e-3, 1e-3, 20.0, "exudyn"), track)
 model = bench.build_train({cars})

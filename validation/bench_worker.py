@@ -25,6 +25,7 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from bench_cases import SPEED, TRACK, VEHICLE, WARM_UP_VEHICLE, build_train  # noqa: E402
+from bench_measure import capture_exudyn_models  # noqa: E402
 
 
 def _rss_mib() -> float:
@@ -48,16 +49,9 @@ def worker(spec: dict) -> dict:
     settings = RunSettings(spec["duration"], spec["dt"], spec["output_interval"], SPEED,
                            spec["engine"], solver=spec.get("solver", "default"),
                            symbolic=spec["symbolic"])
-    captured = {}
+    captured: dict = {}
     if spec.get("profile") and spec["engine"] == "exudyn":
-        from railmbs.engines.exudyn import solve as exudyn_solve
-
-        class Capturing(exudyn_solve.ExudynModel):
-            def __init__(self, *a, **k):
-                super().__init__(*a, **k)
-                captured["xm"] = self
-
-        exudyn_solve.ExudynModel = Capturing
+        captured, _ = capture_exudyn_models()
     out: dict = {"case": spec["case"], "bodies": len(model.bodies), "links": len(model.links),
                  "dof": len(model.dof_names())}
     if spec.get("warm_up"):
