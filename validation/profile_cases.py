@@ -60,6 +60,7 @@ from railmbs.analysis.crosscheck import amplitude_check, crosscheck  # noqa: E40
 from railmbs.analysis.hunting import classify  # noqa: E402
 from railmbs.engines.base import versions  # noqa: E402
 from railmbs.model.wheels import wheel_contacts  # noqa: E402
+from vehicle_runs import RK4_STEPS, simulate_stepping_down  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 TRACKS = ROOT / "vehicles" / "tracks"
@@ -91,11 +92,10 @@ VARIANTS = {"constant conicity": "", "profiles": "_profiles"}
 ENGINES = {"equations": dict(engine="equations", dt=1e-4),
            "exudyn": dict(engine="exudyn", dt=5e-4)}
 """RK4 at 1e-4 s (the shipped vehicles' stability limit, validation/vehicle_runs.py);
-Exudyn's generalized-alpha at its default 5e-4 s (validation/stability_report.py)."""
-RK4_STEPS = (1e-4, 5e-5, 2e-5, 1e-5)
-"""s: RK4 runs at the first of these the engine accepts (it refuses a step beyond the
-stability limit of the equations linearised at the start). On profiles the Hertz contact
-is stiff: the rig's limit at 10 m/s is 9.8e-5 s, the empty gondola's on new 1520
+Exudyn's generalized-alpha at its default 5e-4 s (validation/stability_report.py).
+RK4 runs at the first of ``vehicle_runs.RK4_STEPS`` (1e-4, 5e-5, 2e-5, 1e-5 s) the engine
+accepts (it refuses a step beyond the stability limit of the equations linearised at the
+start; :func:`vehicle_runs.simulate_stepping_down`). On profiles the Hertz contact is stiff: the rig's limit at 10 m/s is 9.8e-5 s, the empty gondola's on new 1520
 profiles 1.7e-5 s (stiffest mode -1.64e5 1/s, mostly ws1_rail_y_R.y); the implicit
 solver stops at t = 0 on that vehicle (singular Newton matrix)."""
 ON_RAILS = 0.015
@@ -277,17 +277,11 @@ def run_case(case: str, variant: str, engine: str) -> dict:
     steps = RK4_STEPS if engine == "equations" else (ENGINES[engine]["dt"],)
     t0 = time.perf_counter()
     try:
-        for k, dt in enumerate(steps):
-            settings = rm.RunSettings(duration=duration, output_interval=1e-3, speed=speed,
+        res, _ = simulate_stepping_down(
+            model, track, steps,
+            lambda dt: rm.RunSettings(duration=duration, output_interval=1e-3, speed=speed,
                                       perturbation={f"{first}.y": kick} if kick else None,
-                                      **{**ENGINES[engine], "dt": dt})
-            rec["dt_s"] = dt
-            try:
-                res = rm.simulate(model, settings, track)
-                break
-            except rm.ModelError as exc:
-                if "RK4 stability limit" not in str(exc) or k == len(steps) - 1:
-                    raise
+                                      **{**ENGINES[engine], "dt": dt}), rec)
     except rm.SimulationError as exc:
         rec["wall_s"] = time.perf_counter() - t0
         rec["error"] = str(exc).splitlines()[0]

@@ -52,6 +52,40 @@ vehicle (the loaded gondola's is the smallest, 1.74e-4 s: its friction wedges in
 RK4_STEPS = (1e-4, 5e-5, 2e-5, 1e-5)
 """s: RK4 runs at the first of these the engine accepts: on profiles the Hertz contact
 is stiff (the empty gondola on new 1520 profiles: limit 1.7e-5 s)."""
+
+
+def simulate_stepping_down(model, track, steps, settings_at, record: dict | None = None):
+    """Run at the first of ``steps`` the engine accepts: a step it refuses as beyond RK4's
+    stability limit (the :class:`railmbs.ModelError` saying so) is tried again at the next.
+
+    Parameters
+    ----------
+    model : railmbs.Model
+    track : railmbs.Track or None
+    steps : sequence of float, s
+        Steps to try, largest first.
+    settings_at : callable
+        The :class:`railmbs.RunSettings` of a step (s).
+    record : dict, optional
+        Its ``"dt_s"`` is set to each step as it is tried (the last one tried if all fail).
+
+    Returns
+    -------
+    results : railmbs.Results
+    dt : float, s
+        The step that ran.
+    """
+    for k, dt in enumerate(steps):
+        if record is not None:
+            record["dt_s"] = dt
+        try:
+            return rm.simulate(model, settings_at(dt), track), dt
+        except rm.ModelError as exc:
+            if "RK4 stability limit" not in str(exc) or k == len(steps) - 1:
+                raise
+    raise ValueError("simulate_stepping_down: no step given")
+
+
 PROFILE_ENGINES = ("equations",)
 """Vehicles on profiles run in the equations engine only: Exudyn's profile contact costs
 minutes of CPU per simulated second (validation/profile_cases.py has the cross-checks)."""
@@ -109,15 +143,10 @@ def main(argv=None) -> int:
                 continue
             t0 = time.perf_counter()
             try:
-                for k, dt in enumerate(RK4_STEPS if label == "equations" else (opts["dt"],)):
-                    s = rm.RunSettings(duration=args.duration, output_interval=1e-3,
-                                       speed=SPEEDS[name], **{**opts, "dt": dt})
-                    try:
-                        res = rm.simulate(model, s, track)
-                        break
-                    except rm.ModelError as exc:
-                        if "RK4 stability limit" not in str(exc) or k == len(RK4_STEPS) - 1:
-                            raise
+                res, _ = simulate_stepping_down(
+                    model, track, RK4_STEPS if label == "equations" else (opts["dt"],),
+                    lambda dt: rm.RunSettings(duration=args.duration, output_interval=1e-3,
+                                              speed=SPEEDS[name], **{**opts, "dt": dt}))
             except rm.SimulationError as exc:
                 failures.append(f"{name}/{label}: {exc}")
                 print(f"{name:18s} {label:10s} FAILED: {exc}")
