@@ -149,8 +149,13 @@ class TestVehicleInCurve:
 
 
 class TestEquationsOnALayout:
-    def test_valid_compiled_equals_numpy_on_a_transition(self):
-        model = railmbs.load(VEHICLES / "gondola_loaded.yaml")
+    # the Carter links (states 1e-3) and the profile contact links (1e-4: inside the
+    # contact tables' lateral range), whose table lookups the compiled code repeats
+    @pytest.mark.parametrize("vehicle, scale, rtol", [("gondola_loaded.yaml", 1e-3, 1e-12),
+                                                      ("gondola_loaded_profiles.yaml", 1e-4,
+                                                       1e-10)])
+    def test_valid_compiled_equals_numpy_on_a_transition(self, vehicle, scale, rtol):
+        model = railmbs.load(VEHICLES / vehicle)
         lay = Layout([tangent(60.0), transition(80.0, "right", to_radius=350.0,
                                                  to_cant=0.1), curve(300.0, 350.0, "right",
                                                                      0.1)], 1.6, start=-40.0)
@@ -158,11 +163,11 @@ class TestEquationsOnALayout:
         ce = compiled(eq)
         rng = np.random.default_rng(2)
         for t in (1.0, 4.0, 6.5, 12.0):
-            q = rng.normal(size=eq.n_dof) * 1e-3
-            qd = rng.normal(size=eq.n_dof) * 1e-2
+            q = rng.normal(size=eq.n_dof) * scale
+            qd = rng.normal(size=eq.n_dof) * 10.0 * scale
             a = eq.generalized_forces(t, q, qd)
             b = ce.generalized_forces(t, q, qd)
-            assert np.max(np.abs(a - b)) <= 1e-12 * np.max(np.abs(a))
+            assert np.max(np.abs(a - b)) <= rtol * np.max(np.abs(a))
 
     def test_valid_tangent_layout_equals_straight_track(self):
         model = railmbs.load(VEHICLES / "manchester_coach.yaml")

@@ -19,7 +19,8 @@ yaw equilibrium needs equal longitudinal creep forces on both wheels, which is �
 on both up to the common creepage −(r_R + r_L − 2·r_c)/(2·r0) (second order in y0,
 1.4e-6 here against κ·b = 4e-4) times the wheels' load difference (3 %): a shift of y0
 below 1e-4 of itself; 1e-3 is the tolerance. The table is piecewise linear in y, as the
-link's lookup, so y0 is found on it exactly.
+link's lookup, so y0 is found on it exactly. (The compiled code against numpy on a
+transition: tests/test_curving.py, parametrized over both kinds of wheel link.)
 """
 
 from __future__ import annotations
@@ -33,10 +34,7 @@ import pytest
 
 import railmbs
 from railmbs.analysis.curving import curve_track, quasi_static
-from railmbs.engines.compiled import compiled
 from railmbs.engines.equations import Equations
-from railmbs.track import Track
-from railmbs.track.layout import Layout, curve, tangent, transition
 
 VEHICLES = Path(__file__).resolve().parent.parent / "vehicles"
 G = 9.81
@@ -97,22 +95,6 @@ def test_valid_profile_creepages_and_yaw_rate_of_a_centred_wheelset_in_a_curve()
         # abs 1e-9: the computed table's wheels differ by 1.5e-10 m in radius when centred
         assert delta[x] == pytest.approx(-sigma * B * math.cos(phi) / R, abs=1e-9)
         assert rate[yaw] == pytest.approx(V * math.cos(phi) / R, rel=1e-12)
-
-
-def test_valid_compiled_equals_numpy_for_profile_contacts_on_a_transition():
-    model = railmbs.load(VEHICLES / "gondola_loaded_profiles.yaml")
-    lay = Layout([tangent(60.0), transition(80.0, "right", to_radius=350.0,
-                                             to_cant=0.1), curve(300.0, 350.0, "right",
-                                                                 0.1)], 1.6, start=-40.0)
-    eq = Equations(model, 20.0, Track("c", 1.52, layout=lay))
-    ce = compiled(eq)
-    rng = np.random.default_rng(2)
-    for t in (1.0, 4.0, 6.5, 12.0):
-        q = rng.normal(size=eq.n_dof) * 1e-4
-        qd = rng.normal(size=eq.n_dof) * 1e-3
-        a = eq.generalized_forces(t, q, qd)
-        b = ce.generalized_forces(t, q, qd)
-        assert np.max(np.abs(a - b)) <= 1e-10 * np.max(np.abs(a))
 
 
 def test_valid_centred_profile_wheelset_rolls_without_slip_on_straight_track():
