@@ -51,9 +51,10 @@ G = 9.81
 R0, B, GAMMA = 0.475, 0.79, 0.05
 
 
-def rig(tmp_path: Path, **values: float) -> railmbs.Model:
-    """The wheelset rig with some parameters changed (value: lines)."""
-    text = (VEHICLES / "wheelset_rig.yaml").read_text(encoding="utf-8")
+def rig(tmp_path: Path, vehicle: str = "wheelset_rig.yaml", **values: float) -> railmbs.Model:
+    """The wheelset rig (or another vehicle file) with some parameters changed (their
+    ``value:`` lines); also tests/test_curving_profiles.py's, on profiles."""
+    text = (VEHICLES / vehicle).read_text(encoding="utf-8")
     for name, v in values.items():
         text, n = re.subn(rf"(\n  {name}:\s*\n?\s*\{{?\s*value:\s*)[-+0-9.eE]+",
                           rf"\g<1>{v!r}", text)

@@ -26,7 +26,6 @@ transition: tests/test_curving.py, parametrized over both kinds of wheel link.)
 from __future__ import annotations
 
 import math
-import re
 from pathlib import Path
 
 import numpy as np
@@ -35,6 +34,7 @@ import pytest
 import railmbs
 from railmbs.analysis.curving import curve_track, quasi_static
 from railmbs.engines.equations import Equations
+from test_curving import rig as edited
 
 VEHICLES = Path(__file__).resolve().parent.parent / "vehicles"
 G = 9.81
@@ -43,14 +43,7 @@ R0, B = 0.475, 0.79
 
 def rig(tmp_path: Path, **values: float) -> railmbs.Model:
     """The wheelset rig on profiles with some parameters changed (value: lines)."""
-    text = (VEHICLES / "wheelset_rig_profiles.yaml").read_text(encoding="utf-8")
-    for name, v in values.items():
-        text, n = re.subn(rf"(\n  {name}:\s*\n?\s*\{{?\s*value:\s*)[-+0-9.eE]+",
-                          rf"\g<1>{v!r}", text)
-        assert n == 1, name
-    p = tmp_path / "rig.yaml"
-    p.write_text(text, encoding="utf-8")
-    return railmbs.load(p)
+    return edited(tmp_path, "wheelset_rig_profiles.yaml", **values)
 
 
 def pure_rolling_line(model: railmbs.Model, kappa: float, phi: float) -> float:
