@@ -134,3 +134,7 @@ def test_bench_startup_reports_every_phase(tmp_path):
             assert _positive(ph[k]), (k, ph)
         parts = sum(v for k, v in ph.items() if k not in ("command after imports", "process"))
         assert parts <= ph["process"] * 1.001
+    # the stick-slip gondola's command (issue 24): its statics timed on its own
+    stick = rep["stick"]
+    assert "gondola_loaded_stick" in stick["case"] and stick["solver"] == "implicit"
+    assert _positive(stick["phases_least_cpu_s"]["statics"])

@@ -20,6 +20,13 @@ step limit, the integration, the outputs (accelerations and link channels), writ
 results.npz and run.json; "other" is the rest of the command after its imports (the
 argument parser, the run's record, the directory's atomic move).
 
+The same for the stick–slip gondola (``vehicles/gondola_loaded_stick.yaml``, the laws'
+internal states, issue 24) with ``--solver implicit`` and the bytecode cache (report key
+``stick``): its statics (the states at rest inside every residual) took 2.99 s least CPU
+of the command's 4.15 s (73 Newton iterations) before the states' Jacobian was taken
+exact and once per state solve, 0.041 s of 0.71 s after (4 iterations; --repeats 2,
+load 13-15).
+
 The machine's load is recorded with the figures: on 2 cores shared by several users the
 wall time is mostly the others' (CPU time is given for that reason).
 """
@@ -43,6 +50,8 @@ ROOT = Path(__file__).resolve().parents[1]
 CASE = ["vehicles/gondola_loaded.yaml", "--track", "vehicles/tracks/ore_b176_low_1520.yaml",
         "--speed", "20", "--duration"]
 """The command's arguments, the duration (s) to follow (10 s: issue 20's case)."""
+STICK_CASE = ["vehicles/gondola_loaded_stick.yaml", *CASE[1:]]
+"""The stick–slip gondola's command (issue 24), the duration to follow."""
 TARGET_S = 0.6
 PHASES = [  # (module, function, phase)
     ("railmbs.cli.run", "_load_vehicle", "load vehicle"),
@@ -128,13 +137,15 @@ def _run(cmd: list[str], env: dict, cwd: Path = ROOT
     return p, wall, cpu
 
 
-def measure(solver: str, bytecode: bool, repeats: int, d: str, duration: float = 10.0) -> dict:
-    """The command end to end and its phases, ``repeats`` times each."""
+def measure(solver: str, bytecode: bool, repeats: int, d: str, duration: float = 10.0,
+            case: list[str] = CASE) -> dict:
+    """The command end to end and its phases, ``repeats`` times each (``case``: the
+    command's arguments before the duration, s)."""
     env = _env(bytecode, os.path.join(d, "cache"), os.path.join(d, "pycache"))
     cwd = ROOT if bytecode else _source_copy(d)
     env["PYTHONPATH"] = str(cwd)
     extra = [] if solver == "default" else ["--solver", solver]
-    argv = ["simulate", *CASE, f"{duration:g}", *extra, "--out", os.path.join(d, "run"),
+    argv = ["simulate", *case, f"{duration:g}", *extra, "--out", os.path.join(d, "run"),
             "--overwrite"]
     command = [sys.executable, "-m", "railmbs.cli", *argv]
     _run(command, env, cwd)                   # writes the caches (compiled code, bytecode)
@@ -177,6 +188,15 @@ def main(argv: list[str] | None = None) -> int:
                       flush=True)
                 print("    least CPU per phase: " + ", ".join(
                     f"{k} {v:.3f}" for k, v in ph.items() if k != "command after imports"))
+        r = measure("implicit", True, args.repeats, d, args.duration, STICK_CASE)
+        report["stick"] = {"case": "railmbs simulate " + " ".join(STICK_CASE)
+                           + f" {args.duration:g} --solver implicit", **r}
+        ph = r["phases_least_cpu_s"]
+        print(f"stick gondola, implicit, bytecode: wall {r['wall_s']:.2f} s, CPU "
+              f"{r['cpu_s']:.2f} s (medians of {args.repeats}; load "
+              f"{r['load_average'][0]:.1f}); least CPU: statics {ph['statics']:.3f} s, "
+              f"integration {ph['integration']:.3f} s, imports {ph['imports']:.3f} s",
+              flush=True)
     report["load_average_at_end"] = list(os.getloadavg())
     if args.json:
         Path(args.json).write_text(json.dumps(report, indent=2))
