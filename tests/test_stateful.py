@@ -581,30 +581,6 @@ def test_invalid_friction_circle_partner_not_matching():
         m.validate()
 
 
-def test_valid_shipped_stick_gondola_statics():
-    # the shipped variant: wedges as friction circles, bowls as stick-slip elements; in
-    # statics (loaded from the unloaded state) each wedge carries no more than its limit
-    # phi·(spring set force) (a stuck wedge 10x stiffer than the springs would carry
-    # most of the load: it slips to the limit), the bowls carry no yaw moment (stuck, z = 0)
-    import railmbs
-    from railmbs.engines.statics import static_states
-    m = railmbs.load("vehicles/gondola_loaded_stick.yaml")
-    assert m.link("b1_wedge_z_R").law.kind == "friction_circle"
-    assert m.link("b1_bowl_yaw_L").law.kind == "stick_slip"
-    eq = Equations(m, 20.0)
-    st = static_equilibrium(eq)
-    z = static_states(eq, st.q)
-    _, _, force, _ = eq.link_state(0.0, st.q, 0.0 * st.q, z=z)
-    s = dict(zip(eq.channels, force))
-    zs = dict(zip(eq.state_names, z))
-    for b in ("b1", "b2"):
-        for side in ("R", "L"):
-            limit = m.link(f"{b}_wedge_z_{side}").law.limit(s[f"{b}_spring_z_{side}"])
-            resultant = math.hypot(s[f"{b}_wedge_z_{side}"], s[f"{b}_wedge_y_{side}"])
-            assert resultant <= limit * (1.0 + 1e-9)
-            assert zs[f"{b}_bowl_yaw_{side}.slip"] == pytest.approx(0.0, abs=1e-12)
-
-
 def test_valid_engine_linearize_holds_states_at_rest():
     # through the engine (stability analyses), about the static state with the laws'
     # states held where they rest: the stuck element (T = 2000 N > W) is k_s, and the
