@@ -18,6 +18,7 @@ first (said per case). Stick-slip vehicles run Exudyn with RK44 (its generalized
 refuses internal states).
 
     python3 validation/curve_runs.py [--only NAME,...] [--tracks NAME,...] [--out DIR]
+                                     [--report-only]
 """
 
 from __future__ import annotations
@@ -114,6 +115,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--only", default="", help="vehicles, comma-separated (default all)")
     ap.add_argument("--tracks", default="", help="track names, comma-separated")
     ap.add_argument("--out", default=str(ROOT / "validation" / "report"))
+    ap.add_argument("--report-only", action="store_true",
+                    help="write curve_runs.md from the cases recorded so far, run nothing")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -124,7 +127,9 @@ def main(argv: list[str] | None = None) -> int:
     key = lambda c: (c["vehicle"], c["track"], c["a_m_s2"])  # noqa: E731
     seen = {key(r) for r in done}
     names = [n for n in args.only.split(",") if n] or list(VEHICLES)
-    for case in cases(names, [t for t in args.tracks.split(",") if t] or None):
+    todo = [] if args.report_only else cases(names, [t for t in args.tracks.split(",") if t]
+                                             or None)
+    for case in todo:
         if key(case) in seen:
             continue
         rec = run_case(case)
