@@ -20,8 +20,13 @@
 # what changes is the friction limit T = f·N, which follows the current spring-set and
 # bowl forces, about 5 times smaller empty, and phi_wedge (0.13 empty, 0.10 loaded).
 #
-# Runs: the equations engine by RK4 (and its implicit solver where it carries internal
-# states), the exudyn engine by RK44.
+# Runs: the equations engine by RK4 (or its implicit solver) and the exudyn engine by
+# RK44 (its default for internal states; generalized-alpha when asked).
+#
+# Cross-check (railmbs validate, ORE B176 low, 20 m/s, 0.5 s, dt 1e-4 s, from statics):
+# PASSED (worst ws1.x relative RMS 2.51e-2; b1_bolster.x and ws1-3.x beyond the 1e-2
+# tolerance fall as amplitude^1.99-2.00 at a quarter of the irregularity: second order;
+# b1_bolster yaw 9.7e-5 of its 7.5e-4 rad RMS).
 
 railmbs: 1
 name: gondola_empty_stick

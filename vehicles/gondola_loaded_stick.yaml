@@ -13,8 +13,8 @@
 # stiffnesses are estimated (CONTACT.md section 4: no published stick stiffness of the
 # 18-100 wedge or of its centre plate was found); the source of each says why.
 #
-# Runs: the equations engine by RK4 (its implicit solver does not carry internal states
-# yet) and the exudyn engine by RK44 (its generalized-alpha is refused for them).
+# Runs: the equations engine by RK4 (or its implicit solver) and the exudyn engine by
+# RK44 (its default for internal states; generalized-alpha when asked).
 #
 # Cross-check (railmbs validate, ORE B176 low, 20 m/s, dt 1e-4 s, from statics): PASSED
 # over 2 s (worst ws1.x relative RMS 3.36e-2; b1_bolster.x and ws1-3.x beyond the 1e-2
