@@ -74,6 +74,22 @@ CROSSCHECKS = {  # profile vehicle: track file (10 s at 20 m/s)
     "manchester_coach_profiles": "ore_b176_low_1435.yaml",
 }
 CROSSCHECK_SPEED, CROSSCHECK_DURATION, CROSSCHECK_TOLERANCE = 20.0, 10.0, 0.01
+NOT_RUN = (
+    "Exudyn's profile contact (a balanced IfThenElse tree per table column, two patches "
+    "per wheel) costs, measured in this session at load 15-18 on 2 cores: the rig 0.5 s in "
+    "18.8 s wall (6.3 s CPU), the coach 0.2 s in 72 s wall (7.1 s CPU) at 5e-4 s and in "
+    "190 s (16.8 s CPU) at the cross-check's 1e-4 s; 10 s of a four-wheelset vehicle, "
+    "twice (the amplitude check), is hours of wall time at that load. The rig's "
+    "cross-check, run on the one-patch law before the two-point contact landed, FAILED "
+    "(10 s, 573 s + 416 s Exudyn wall at load 12): its wheelset sat 7.2 mm left in the "
+    "static start (the ORE track's 2.48 mm cross level at s = 0, see coach_fra4), the "
+    "equations engine's run stayed against the flange with 128 mrad of yaw (the rig's "
+    "soft 1e5 N·m/rad yaw spring against saturated creep), Exudyn's left the rails "
+    "(1.34 m): the amplitude check called it gross. On the two-point law the rig at 20 "
+    "m/s (above its linear critical speed 19.78 m/s) hunts flange to flange at ±7-9 mm "
+    "with a few mrad of yaw (equations engine); its cross-check was started and stopped "
+    "for time")
+"""Why the cross-checks not in the table were not run (written under the table)."""
 
 CASES = {  # name: (vehicle base, track file or None, speed m/s, duration s, kick m, check)
     "coach_fra4": ("manchester_coach", "fra_class_4_1435.yaml", 40.0, 20.0, 0.0, "on_rails"),
@@ -147,12 +163,36 @@ CAUSES: dict[str, str] = {
         "outwards in the curve (quasi-static at balance speed 12.9-22.9 mm, "
         "validation/report/curving.md); on profiles the same coach stays inside"),
     "coach_r500/constant conicity/exudyn": "as in the equations engine (55.1 mm)",
+    "gondola_empty_hunt/constant conicity/equations": (
+        "the empty car's lateral-yaw-roll mode is unstable at 10 m/s in its linearisation "
+        "with the friction in stick (validation/report/stability_gondola_empty: B75, Re λ "
+        "= +0.031 1/s at 0.556 Hz, the kinematic frequency V/17.2 m of conicity 0.05; "
+        "unstable from below 2 m/s), so the kick grows into a limit cycle bounded by the "
+        "flange stops (7.11 mm against their 7 mm free play)"),
+    "gondola_empty_hunt/profiles/equations": (
+        "the same mode, faster: linearised on the profiles with the friction in stick the "
+        "empty car has at 10 m/s B79 car body/ws1/ws2 lateral+yaw+roll at Re λ = +0.061 "
+        "1/s, 0.824 Hz and B78 +0.037 1/s, 0.810 Hz (both formulations alike; "
+        "stability_gondola_empty_profiles), the kinematic frequency of the profiles' "
+        "conicity 0.118 (Klingel: V/(2π·sqrt(r0·b/γ)) = 0.89 Hz); unstable from below "
+        "2 m/s as on the paper's contact. The oscillation grows until the flanges bound "
+        "it: limit cycle 8.08 mm at the 7.9 mm flange contact. The profile contact does "
+        "not remove the empty three-piece-bogie car's instability (its low warp stiffness "
+        "with the wedges in stick; ../shared/CONTACT.md §4: the empty wagon's critical "
+        "speed is the known limit of these bogies); not a contact-law defect. Not tuned"),
     "gondola_loaded_r350/constant conicity/equations": (
         "the known limit of the paper's gondola in a tight curve "
         "(validation/report/curving.md, 'friction-only bogie yaw'): its bolsters are held "
         "in yaw by the centre bowls' regularised dry friction only, which cannot stick; the "
         "bogies turn slowly under the curving moment and the side frame runs away "
         "(b1_side_frame_L.x = -10 m at 14.16 s)"),
+    "gondola_empty_r350/constant conicity/equations": (
+        "as the loaded car on R = 350 m (friction-only bogie yaw, regularised, "
+        "validation/report/curving.md): the side frame runs away, b1_side_frame_L.x = -10 m "
+        "at 11.19 s; on profiles the same car runs the 20 s"),
+    "gondola_empty_r650/constant conicity/equations": (
+        "as on R = 350 m, later: b1_side_frame_L.x = -10 m at 17.60 s; on profiles the "
+        "same car runs the 20 s"),
 }
 """Causes found for failing runs (key ``case/variant/engine``), with their evidence
 (the runs and experiments named in each)."""
@@ -360,11 +400,15 @@ def write_report(data: dict, out: Path) -> None:
                   f"{r['worst']} ({r['worst_relative']:.2e}) | {beyond} | "
                   f"{r['equations_max_abs_y_mm']:.2f} / {r['exudyn_max_abs_y_mm']:.2f} | "
                   f"{wall} (load {r['load_average']:.1f}) |")
+    if any(n not in data["crosschecks"] for n in CROSSCHECKS):
+        md += ["", f"Not run: {NOT_RUN}."]
     md += ["", "## 2. The cases that failed on the paper's contact", "",
            "Each case in both engines, with the constant-conicity file (the paper's "
            "contact) and the profile file. y: a wheelset's lateral displacement against its "
            "rail; flangeway: where the profile pair's contact angle reaches the flange "
-           "(module docstring of the script).", ""]
+           "(module docstring of the script). Exudyn on profiles: only coach_fra4 was run "
+           "(its statics fail at once); the others were not, for their cost (as the "
+           "cross-checks above).", ""]
     for case, (base, track, speed, duration, kick, check) in CASES.items():
         md += [f"### {case}: {base}, {track or 'perfect track'}, {speed:g} m/s, "
                f"{duration:g} s" + (f", {kick * 1e3:g} mm kick" if kick else ""), "",
@@ -380,7 +424,7 @@ def write_report(data: dict, out: Path) -> None:
                     continue
                 ok, why = verdict(check, r)
                 loads = (f"{r['wheel_load_min']:.2f}-{r['wheel_load_max']:.2f}"
-                         if "wheel_load_min" in r else "")
+                         if math.isfinite(r.get("wheel_load_min", math.nan)) else "—")
                 yaw = f"{r['max_abs_yaw_mrad']:.1f}" if "max_abs_yaw_mrad" in r else ""
                 md.append(f"| {variant} | {engine} | {'pass' if ok else 'FAIL'} | {why} | "
                           f"{loads} | {yaw} | {r['wall_s']:.0f} (load "
@@ -439,6 +483,7 @@ def main(argv=None) -> int:
               f"{rec.get('error', '')}", flush=True)
         data["crosschecks"][name] = rec
         path.write_text(json.dumps(data, indent=1), encoding="utf-8")
+    path.write_text(json.dumps(data, indent=1), encoding="utf-8")
     write_report(data, out)
     print(f"report: {out / 'PROFILE_CASES.md'}")
     return 0
