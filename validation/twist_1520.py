@@ -105,7 +105,7 @@ def bogie_yaw(run: Path) -> dict:
     t = np.asarray(r.time, dtype=float)
     yaw = r.coordinate("b1_bolster", "yaw")
     return {f"{x:g} s": round(float(yaw[min(np.searchsorted(t, x), len(t) - 1)]), 4)
-            for x in (6.0, 10.0, 14.0, 18.0, float(t[-1])) if x <= t[-1]}
+            for x in (6.0, 10.0, 14.0, 18.0, 22.0, 26.0, 30.0, float(t[-1])) if x <= t[-1]}
 
 
 def short_error(text: str) -> str:
@@ -194,8 +194,12 @@ def table(records: list[dict]) -> str:
                  "the wedges' and the bowl's friction, the spring sets' shear and the "
                  "creep forces, which saturate at the outer flange on R 150 m "
                  "(validation/report/curving_stick.md finds the same lozenging, 18-38 mrad, "
-                 "held at R 350 m). The profile contact (flange contact with its angle) "
-                 "holds it for the loaded car; nothing was tuned. A run that stops is "
+                 "held at R 350 m). In gondola_loaded at 18 s the spring sets' x shear is 1.2 / "
+                 "1.5 mm (3.5 / 4.6 kN) while the side frames are 0.44 m apart in x, and the "
+                 "bowl's yaw friction links slide (188 mm, 8 kN): the mode does not load "
+                 "the springs, a spring set being one point per side. The profile contact (flange contact with its angle) "
+                 "holds it for the loaded car and slows it for the empty one (-0.074 rad at "
+                 "26 s), which diverges in the exit transition; nothing was tuned. A run that stops is "
                  "reported as such: its indices would describe the divergence."]
         for r in fails:
             yaws = ", ".join(f"{k}: {v:+.4f}" for k, v in r["bogie_yaw"].items())
