@@ -173,6 +173,17 @@ def table(records: list[dict]) -> str:
         lines.append(f"| {r['vehicle']} | {r['engine']} | {r.get('simulate_s')} | "
                      + " | ".join(cells) + f" | {qst} |")
         est.setdefault(r["vehicle"], cant_unloading_estimate(r["vehicle"]))
+    by = {(r["vehicle"], r["engine"]): {x["index"]: x["value"] for x in r["rows"]}
+          for r in records if "rows" in r}
+    for (vehicle, engine), vals in by.items():
+        other = by.get((vehicle, "exudyn"))
+        if engine != "equations" or other is None:
+            continue
+        diffs = ", ".join(
+            f"{name} {fmt(vals[name])} / {fmt(other[name])} "
+            f"({100 * (other[name] - vals[name]) / vals[name]:+.2f} %)"
+            for name in LIMITED if vals.get(name) and other.get(name))
+        lines += ["", f"{vehicle}, equations / Exudyn: {diffs}."]
     for vehicle, value in est.items():
         lines += ["", f"{vehicle}: the cant excess alone (0.317 m/s² inwards at 10 km/h) "
                   f"unloads an outer wheel of the rigid car by ΔQ/Q0 ≈ {value:.3f} on the "
@@ -205,6 +216,11 @@ def table(records: list[dict]) -> str:
             yaws = ", ".join(f"{k}: {v:+.4f}" for k, v in r["bogie_yaw"].items())
             lines.append(f"- {r['vehicle']} ({r['engine']}): {yaws}")
         lines += [""] + notes
+    missing = [f"{v} ({e})" for v in VEHICLES for e in ("equations", "exudyn")
+               if (v, e) not in {(r["vehicle"], r["engine"]) for r in records}]
+    if missing:
+        lines += ["", "Not run yet (Exudyn took 1252 s of wall time for one 36 s case at "
+                  "load 15): " + ", ".join(missing) + "."]
     lines += ["", "Run times are wall clock on the shared 2-core machine (load 12-18)."]
     return "\n".join(lines) + "\n"
 

@@ -22,11 +22,12 @@ description: >
 source: >
   Radius 150 m: the smallest radius railmbs accepts for 1520 mm (railmbs.track.layout.MIN_RADII,
   itself taken as for 1435 mm [U]); the 1520 mm rules for the track (Правила технической
-  эксплуатации железных дорог РФ, Приказ Минтранса России от 23.06.2022 N 250, Appendix 1
-  item 45, read in its text at docs.cntd.ru/document/351240235) widen the nominal gauge to
-  1535 mm below R 300 m: NOT modelled here (gauge 1520 mm, the gondolas' 14 mm free play;
-  the widening would add 15 mm of lateral play and move the flange contact outwards, the
-  wheel load transfer of the twist is not changed by it). Twist 3 per mille: estimated,
+  эксплуатации железных дорог РФ, item 45 of the text at docs.cntd.ru/document/351240235,
+  read there: nominal gauge 1520 mm on R >= 350 m, 1530 mm for R 300-350 m, 1535 mm below
+  R 300 m; the order's number and date were not checked) put 1535 mm on this radius: NOT
+  modelled (gauge 1520 mm, the gondolas' 14 mm free play; the widening would add 15 mm of
+  lateral play and move the flange contact outwards; the wheel load transfer of the twist,
+  a vertical effect, should change little, not measured). Twist 3 per mille: estimated,
   because it is the EN 14363 test's twist near a 10-20 m base as commonly quoted (the same
   as twist_r150_1435.yaml, so the gauges compare) and three times the 1 per mille cant ramp
   quoted for 1520 mm lines (../shared/ANALYSES.md section 4 [U]; a steeper ramp of 2-3 per
