@@ -19,11 +19,13 @@ polynomial of degree 6 on y = −1 … 4 mm every 0.1 mm and its minimum taken.
 
 The law's equilibrium (:func:`railmbs.engines.statics.static_equilibrium` on the track)
 is elastic (Hertz); with steel a hundred times stiffer it must converge to the rigid one.
-Also printed: the rig with the dead load free to roll as well (no roll spring), where the
-rigid equilibrium is unstable (the rigid contact of 1520 new/R65 lowers the axle off
-centre: a negative gravitational stiffness that the soft lateral spring does not hold).
+Also printed: the rig with the dead load free to roll as well (no roll spring, but the
+dead load's weight overturns it, its centre 0.525 m above the springs' points), where
+the equilibrium is unstable (the rigid contact of 1520 new/R65 lowers the axle off
+centre: a negative gravitational stiffness, −155 kN/m, that the soft lateral spring does
+not hold) and is where the cross level's small forces (the load tilted) balance.
 
-    python3 validation/crosslevel_rig.py
+    python3 validation/crosslevel_rig.py   (its output: validation/report/crosslevel_rig.txt)
 """
 
 from __future__ import annotations
@@ -48,6 +50,10 @@ STEP = 1e-5
 """Sampling of the wheel profiles (m), ten times finer than the contact table's."""
 Y_GRID = np.arange(-1.0, 4.0 + 1e-9, 0.1) * 1e-3
 """Lateral positions (m) on which the potential is fitted."""
+FREE_ROLL = ("    free: [z]\n", "    free: [z, roll]\n    inertia: [1000.0, 1000.0, 1000.0]\n")
+"""The rig file's text changed so that the dead load rolls too (inertia chosen)."""
+STEEL = "G_steel: {value: 8.2e+10"
+"""The rig file's shear modulus (its text), replaced by a hundred times stiffer steel."""
 
 
 def rig_parameters(path: Path = RIG) -> dict[str, float]:
@@ -94,12 +100,17 @@ class RigidWheelset:
 
 
 def rigid_equilibrium(geo: RigidWheelset, h: float, p: dict[str, float],
-                      roll_spring: bool = True) -> dict[str, float]:
-    """The rig's static lateral position y (m) and roll (rad) on the cross level h (m),
-    with the loading springs' roll stiffness or without; ``stiffness``, the lateral
-    stiffness d²U/dy² there (N/m), ``force0`` the lateral force −dU/dy on the wheelset at y = 0 (N)."""
+                      free_roll: bool = False) -> dict[str, float]:
+    """The rig's static lateral position y (m) and roll (rad) on the cross level h (m);
+    ``stiffness``, the lateral stiffness d²U/dy² there (N/m), ``force0`` the lateral
+    force −dU/dy on the wheelset at y = 0 (N). The wheelset's roll θ is held by the
+    loading springs, 2·k_load·y_box²; with ``free_roll`` the dead load rolls with the
+    wheelset instead, and its weight, its centre above the springs' points, overturns:
+    −m_dead_load·g·(z_axle − z_dead_load)."""
     weight = (p["m_wheelset"] + p["m_dead_load"]) * p["gravity"]
-    k_roll = 2.0 * p["k_load"] * p["y_box"] ** 2 if roll_spring else 0.0
+    k_roll = 2.0 * p["k_load"] * p["y_box"] ** 2
+    if free_roll:
+        k_roll = -p["m_dead_load"] * p["gravity"] * (p["z_axle"] - p["z_dead_load"])
     th, height = np.array([geo.contact(y, h) for y in Y_GRID]).T
     u = weight * height + 0.5 * k_roll * th ** 2 + 0.5 * p["k_lateral"] * Y_GRID ** 2
     x = Y_GRID * 1e3
@@ -148,12 +159,11 @@ def main() -> None:
           f"loading springs' roll stiffness 2·k_load·y_box² = "
           f"{2 * p['k_load'] * p['y_box'] ** 2:.4g} N·m/rad")
     with tempfile.TemporaryDirectory() as tmp:
-        stiff = variant(text, "G_steel: {value: 8.2e+10", "G_steel: {value: 8.2e+12", tmp,
-                        "stiff.yaml")
-        free = variant(text, "    free: [z]\n", "    free: [z, roll]\n    inertia: "
-                       "[1000.0, 1000.0, 1000.0]\n", tmp, "free_roll.yaml")
-        free_stiff = variant(free.read_text(encoding="utf-8"), "G_steel: {value: 8.2e+10",
-                             "G_steel: {value: 8.2e+12", tmp, "free_roll_stiff.yaml")
+        hard = STEEL.replace("8.2e+10", "8.2e+12")
+        stiff = variant(text, STEEL, hard, tmp, "stiff.yaml")
+        free = variant(text, *FREE_ROLL, tmp, "free_roll.yaml")
+        free_stiff = variant(free.read_text(encoding="utf-8"), STEEL, hard, tmp,
+                             "free_roll_stiff.yaml")
         for h in (5e-5, 2.5e-4):
             rigid = rigid_equilibrium(geo, h, p)
             law, law_stiff = law_equilibrium(h), law_equilibrium(h, stiff)
@@ -165,7 +175,7 @@ def main() -> None:
                   f"law, G x 100 {law_stiff['y'] * 1e3:.4f} mm "
                   f"({law_stiff['y'] / rigid['y'] - 1:+.2e})")
             tilt = (p["m_wheelset"] + p["m_dead_load"]) * p["gravity"] * h / (2 * 0.79)
-            loose = rigid_equilibrium(geo, h, p, roll_spring=False)
+            loose = rigid_equilibrium(geo, h, p, free_roll=True)
             law_loose, loose_stiff = law_equilibrium(h, free), law_equilibrium(h, free_stiff)
             print(f"    dead load free to roll: y rigid {loose['y'] * 1e3:.4f} mm (lateral "
                   f"stiffness {loose['stiffness']:.4g} N/m: unstable; force at y = 0 "
